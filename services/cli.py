@@ -1,0 +1,159 @@
+"""The `nao-getup` command line: simulate, run and evaluate get-ups, benchmark, check motions.
+
+Every command exits 0 on success and 2 on bad input, with one line naming the problem.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+class UsageError(Exception):
+    """Bad input from the user: reported in one line, exit code 2."""
+
+
+def _common_world(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--scenario", required=True, help="see `nao-getup scenarios`")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--randomize", default="none", metavar="PROFILE", help="none, dr, worn or stress")
+    ap.add_argument("--slope-deg", type=float, default=None)
+    ap.add_argument("--slope-dir", default=None, help="downhill (head points down the slope) or uphill")
+    ap.add_argument("--friction", type=float, default=None)
+    ap.add_argument("--step-height", type=float, default=0.0, help="a step edge of this height [m] ahead of the head")
+    ap.add_argument("--json", default=None, metavar="FILE")
+
+
+def _spec(args):
+    from services.sim.factory import TrialSpec
+
+    spec = TrialSpec(scenario=args.scenario, seed=args.seed, profile=args.randomize, slope_deg=args.slope_deg,
+                     slope_dir=args.slope_dir, friction=args.friction, step_height=args.step_height)
+    try:
+        spec.validate()
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    if args.step_height < 0 or args.step_height > 0.05:
+        raise UsageError(f"--step-height {args.step_height}: must be within 0..0.05 m")
+    return spec
+
+
+def _write_json(path: str | None, data: dict) -> None:
+    if path:
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+        Path(path).write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+
+
+# ---------------------------------------------------------------------------------- commands
+def cmd_scenarios(args) -> int:
+    from services.sim.scenarios import SCENARIOS
+
+    for s in SCENARIOS.values():
+        print(f"{s.name:20s} {s.description}")
+    return 0
+
+
+def cmd_sim(args) -> int:
+    """Hold the scenario's pose for --seconds and report the ground truth at the end."""
+    from getup_core.messages import JointRequest
+    from services.sim import scenarios as S
+    from services.sim.factory import build
+    from services.sim.render import snapshot
+
+    if not (args.seconds > 0 and math.isfinite(args.seconds)):
+        raise UsageError(f"--seconds {args.seconds}: must be a positive number")
+    spec = _spec(args)
+    sim, start, cond = build(spec)
+    try:
+        sc = S.get(spec.scenario)
+        req = JointRequest(start.pose, sc.hold)
+        frames = int(round(args.seconds / 0.01))
+        every = max(1, int(round(0.25 / 0.01)))
+        wall0 = time.perf_counter()
+        for k in range(frames):
+            if args.snapshots and k % every == 0:
+                snapshot(sim, Path(args.snapshots) / f"{spec.scenario}_{k:05d}.png", label=f"{spec.scenario} t={sim.time:.2f}s")
+            sim.step(req)
+        wall = time.perf_counter() - wall0
+        if args.snapshots:
+            snapshot(sim, Path(args.snapshots) / f"{spec.scenario}_{frames:05d}.png", label=f"{spec.scenario} t={sim.time:.2f}s")
+        gt = sim.ground_truth()
+        out = {
+            "scenario": spec.scenario, "seed": spec.seed, "randomize": spec.profile, "seconds": args.seconds,
+            "total_mass_kg": round(sim.total_mass, 5),
+            "torso_pitch_deg": round(math.degrees(gt.torso_pitch), 2),
+            "torso_roll_deg": round(math.degrees(gt.torso_roll), 2),
+            "torso_height_m": round(float(gt.torso_position[2]), 4),
+            "contact_links": list(gt.contact_links),
+            "real_time_factor": round(frames * 0.01 / max(sim.physics_seconds, 1e-9), 2),
+            "wall_seconds": round(wall, 3),
+            "settle_seconds": start.settle_s,
+            "condition": cond.summary(),
+        }
+    finally:
+        sim.close()
+    print(json.dumps(out, indent=2))
+    _write_json(args.json, out)
+    return 0
+
+
+def cmd_bench(args) -> int:
+    from services import bench
+
+    if args.what == "sim":
+        out = bench.bench_sim(seconds=args.seconds)
+    elif args.what == "controller":
+        out = bench.bench_controller()
+    else:  # pragma: no cover - argparse restricts choices
+        raise UsageError(f"unknown benchmark {args.what!r}")
+    print(json.dumps(out, indent=2))
+    _write_json(args.json, out)
+    return 0
+
+
+def cmd_demo(args) -> int:
+    from services import demo
+
+    return demo.main(args)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(prog="nao-getup", description="NAO V5 get-up: simulator, controller, evaluation")
+    sub = ap.add_subparsers(dest="cmd", required=True)
+
+    sub.add_parser("scenarios", help="list the named start scenarios").set_defaults(fn=cmd_scenarios)
+
+    p = sub.add_parser("sim", help="hold a scenario's pose in the simulator and report ground truth")
+    _common_world(p)
+    p.add_argument("--seconds", type=float, default=2.0)
+    p.add_argument("--snapshots", default=None, metavar="DIR", help="write PNG images every 0.25 s")
+    p.set_defaults(fn=cmd_sim)
+
+    p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
+    p.add_argument("what", choices=["sim", "controller"])
+    p.add_argument("--seconds", type=float, default=20.0, help="simulated seconds (sim)")
+    p.add_argument("--json", default=None, metavar="FILE")
+    p.set_defaults(fn=cmd_bench)
+
+    p = sub.add_parser("demo", help="the main job on an embedded default (what `make demo` runs)")
+    p.set_defaults(fn=cmd_demo)
+    return ap
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = build_parser()
+    args = ap.parse_args(argv)
+    try:
+        return int(args.fn(args) or 0)
+    except UsageError as e:
+        print(f"nao-getup {args.cmd}: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

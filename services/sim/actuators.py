@@ -1,0 +1,169 @@
+"""The NAO's joint actuators: delayed, rate-limited, torque-limited, loose, hot and worn.
+
+Per joint (25 motors, vectorised), every physics substep:
+
+1. **Delay.** A request acts `delay_frames` whole frames after it was sent (the DCM pipeline).
+2. **Servo.** A velocity-level position servo: it asks for velocity (target - q) / tau, clipped
+   to NAOqi's velocity limit, with tau the joint's servo lag (B-Human's PT2 fits minus the
+   transport delay, so that the total request-to-response lag is 30-40 ms).
+3. **Torque.** The torque that can be applied is capped at stiffness x heat limit x strength x
+   effort, and falls linearly with speed to zero at the motor's no-load speed while the motor
+   drives in the direction of motion (a DC motor's torque/speed line; full torque to brake).
+4. **Play.** A dead band of width `play` around the target: inside it the link is free except for
+   gear friction; outside it the servo pulls the link to the near edge, so a loaded joint
+   settles half the play short, on the side of the load.
+5. **Friction.** Gear friction holds an unpowered joint (stiffness 0 or inside the dead band).
+6. **Heat.** Temperature rises with (torque / continuous torque)^2 and cools towards ambient;
+   the available stiffness falls from 70 C (the NAO firmware's "hot" status), by 30 % at 90 C
+   ("very hot"), 50 % at 110 C, to 0 at 120 C ("critically hot").
+7. **Wear.** Strength factor, calibration offset (the joint sits `offset` away from where its own
+   sensor says it is), stuck under load (the joint does not move while the load exceeds a
+   threshold), and a defective position sensor (the reading freezes).
+
+The model is plain numpy so it can be tested without PyBullet; `Simulator` feeds it the joint
+states and applies its velocity targets and torque caps with PyBullet's VELOCITY_CONTROL.
+"""
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from getup_core.joints import MOTORS, N_MOTORS
+
+from . import figures as F
+from .profiles import AMBIENT_C, TRANSPORT_DELAY_FRAMES, Condition
+
+# Heat model (per joint): dT/dt = HEAT_RATE * (tau / tau_cont)^2 - (T - ambient) / COOL_TIME.
+# At the continuous torque the steady rise is HEAT_RATE * COOL_TIME = 50 K; holding the stall
+# torque heats about 1 K/s, so a joint fighting a load for a minute gets hot.
+HEAT_RATE = 50.0 / 600.0  # K/s at continuous torque
+COOL_TIME = 600.0  # s
+HEAT_LIMIT_TABLE = ((70.0, 1.0), (90.0, 0.7), (110.0, 0.5), (120.0, 0.0))  # (deg C, max stiffness)
+
+FRICTION_FRACTION_OF_STALL = 0.03  # gear friction, as a fraction of the derived stall torque
+DEFAULT_SERVO_LAG = 0.015  # s, for joints without a PT2 fit (head, arms)
+MIN_SERVO_LAG = 0.010  # never faster than the 10 ms physics step can integrate
+
+
+def heat_limit(temperature: np.ndarray) -> np.ndarray:
+    """Maximum stiffness the firmware allows at a temperature (piecewise linear)."""
+    xs = [AMBIENT_C] + [t for t, _ in HEAT_LIMIT_TABLE]
+    ys = [1.0] + [s for _, s in HEAT_LIMIT_TABLE]
+    return np.interp(temperature, xs, ys)
+
+
+@dataclass
+class ActuatorParams:
+    """Per-joint constants of the nominal robot (from the figures)."""
+
+    effort: np.ndarray
+    velocity_limit: np.ndarray
+    no_load_speed: np.ndarray
+    continuous_torque: np.ndarray
+    friction: np.ndarray
+    servo_lag: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+    @classmethod
+    def nominal(cls) -> "ActuatorParams":
+        lags = []
+        for name in MOTORS:
+            lag = F.pt2_lag(name)
+            lags.append(DEFAULT_SERVO_LAG if lag is None
+                        else max(MIN_SERVO_LAG, lag - TRANSPORT_DELAY_FRAMES * 0.01))
+        lim = [F.limits(n) for n in MOTORS]
+        return cls(
+            effort=np.array([F.effort(n) for n in MOTORS]),
+            velocity_limit=np.array([F.velocity_limit(n) for n in MOTORS]),
+            no_load_speed=np.array([F.no_load_speed(n) for n in MOTORS]),
+            continuous_torque=np.array([F.continuous_torque(n) for n in MOTORS]),
+            friction=np.array([FRICTION_FRACTION_OF_STALL * F.joint_level(n)["stall_torque_Nm"] for n in MOTORS]),
+            servo_lag=np.array(lags),
+            lower=np.array([lo for lo, _ in lim]),
+            upper=np.array([hi for _, hi in lim]),
+        )
+
+
+class Actuators:
+    """State and per-substep law of the 25 motors."""
+
+    def __init__(self, params: ActuatorParams, cond: Condition, frame_dt: float = 0.01) -> None:
+        self.p = params
+        self.c = cond
+        self.frame_dt = frame_dt
+        self.delay_frames = TRANSPORT_DELAY_FRAMES + int(cond.extra_delay_frames)
+        self.tau = params.servo_lag / np.asarray(cond.servo_gain)
+        self.temperature = np.asarray(cond.start_temperature, float).copy()
+        self.stuck_torque = np.asarray(cond.stuck_threshold) * params.effort
+        self.target = np.zeros(N_MOTORS)  # request in effect (joint-sensor coordinates) [rad]
+        self.stiffness_req = np.zeros(N_MOTORS)
+        self.queue: deque[tuple[np.ndarray, np.ndarray]] = deque()
+        self.last_torque = np.zeros(N_MOTORS)
+        self.stuck = np.zeros(N_MOTORS, bool)
+        self._strength = np.asarray(cond.strength, float)
+        self._half = 0.5 * np.asarray(cond.play, float)
+        self._inv_tau = 1.0 / self.tau
+        self._inv_no_load = 1.0 / params.no_load_speed
+        self._has_stuck_mask = np.isfinite(self.stuck_torque)
+        self._has_stuck = bool(self._has_stuck_mask.any())
+        self.reset_hold(np.zeros(N_MOTORS), np.zeros(N_MOTORS))
+        self.begin_frame()
+
+    def reset_hold(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
+        """Start with `angles` requested (and already in effect) at `stiffness`; empty pipeline."""
+        self.target = np.clip(np.asarray(angles, float), self.p.lower, self.p.upper)
+        self.stiffness_req = np.clip(np.asarray(stiffness, float), 0.0, 1.0)
+        self.queue.clear()
+        for _ in range(self.delay_frames):
+            self.queue.append((self.target.copy(), self.stiffness_req.copy()))
+
+    def command(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
+        """A new request enters the pipeline; the oldest one takes effect. Clipped to the limits."""
+        a = np.clip(np.asarray(angles, float), self.p.lower, self.p.upper)
+        s = np.clip(np.asarray(stiffness, float), 0.0, 1.0)
+        self.queue.append((a, s))
+        self.target, self.stiffness_req = self.queue.popleft()
+
+    @property
+    def stiffness_effective(self) -> np.ndarray:
+        return np.minimum(self.stiffness_req, heat_limit(self.temperature))
+
+    def begin_frame(self) -> None:
+        """Per-frame constants of the servo law (the request in effect changes once a frame)."""
+        p = self.p
+        self._target = np.clip(self.target + self.c.offset, p.lower, p.upper)  # where the link is driven
+        self._tau0 = self.stiffness_effective * self._strength * p.effort
+        self._powered = self._tau0 > 1e-9
+        self._hold_cap = np.maximum(self._tau0, p.friction)
+
+    def substep(self, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Velocity targets and torque caps for one physics substep (call begin_frame first).
+
+        q, qd: true joint angles and velocities; load: torque the motor applied last substep.
+        """
+        p = self.p
+        err = self._target - q
+        inside = np.abs(err) <= self._half
+        v_des = np.clip((self._target - np.sign(err) * self._half - q) * self._inv_tau,
+                        -p.velocity_limit, p.velocity_limit)
+        v_des[inside] = 0.0
+        droop = np.clip(1.0 - np.abs(qd) * self._inv_no_load, 0.0, 1.0)
+        cap = np.where(v_des * qd > 0.0, self._tau0 * droop, self._tau0)
+        np.maximum(cap, p.friction, out=cap)
+        free = inside | ~self._powered
+        cap[free] = p.friction[free]
+        if self._has_stuck:
+            # Stuck under load: the joint holds still (with what torque it has) while the load is high.
+            self.stuck = self._has_stuck_mask & (np.abs(load) >= self.stuck_torque)
+            v_des[self.stuck] = 0.0
+            cap[self.stuck] = self._hold_cap[self.stuck]
+        return v_des, cap
+
+    def end_frame(self, torque_mean: np.ndarray) -> None:
+        """Advance the heat model by one frame with the mean applied torque of that frame."""
+        self.last_torque = torque_mean
+        x = torque_mean / self.p.continuous_torque
+        self.temperature += self.frame_dt * (HEAT_RATE * x * x - (self.temperature - AMBIENT_C) / COOL_TIME)

@@ -1,0 +1,78 @@
+"""Build a ready-to-run simulated trial from a scenario name, a seed and a profile.
+
+One seed makes the whole trial: it is split (numpy SeedSequence) into independent streams for
+the robot's condition, the start perturbation and the sensor noise, so that choosing another
+profile does not change how the robot is posed, and vice versa.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import scenarios as S
+from .profiles import PROFILES, Condition, draw
+from .simulator import SimConfig, Simulator
+from .world import World
+
+MAX_SLOPE_DEG = 10.0
+
+
+@dataclass
+class TrialSpec:
+    scenario: str = "back"
+    seed: int = 0
+    profile: str = "none"
+    slope_deg: float | None = None  # overrides the profile's slope
+    slope_dir: str | float | None = None  # 'downhill', 'uphill' or degrees relative to the head
+    friction: float | None = None  # overrides the profile's friction
+    step_height: float = 0.0
+    sensor_noise: bool = True
+    physics_step: float | None = None
+
+    def validate(self) -> None:
+        S.get(self.scenario)
+        if self.profile not in PROFILES:
+            raise ValueError(f"unknown randomization profile {self.profile!r} (choose from {', '.join(PROFILES)})")
+        if self.slope_deg is not None and (not math.isfinite(self.slope_deg) or abs(self.slope_deg) > MAX_SLOPE_DEG):
+            raise ValueError(f"--slope-deg {self.slope_deg}: the slope must be within +-{MAX_SLOPE_DEG:g} degrees")
+        if self.friction is not None and (not math.isfinite(self.friction) or self.friction < 0):
+            raise ValueError(f"--friction {self.friction}: friction must be a non-negative number")
+        if isinstance(self.slope_dir, str) and self.slope_dir not in ("downhill", "uphill"):
+            raise ValueError(f"--slope-dir {self.slope_dir!r}: choose downhill or uphill")
+
+
+def slope_direction_deg(d: str | float | None) -> float | None:
+    if d is None:
+        return None
+    if d == "downhill":
+        return 0.0
+    if d == "uphill":
+        return 180.0
+    return float(d)
+
+
+def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
+    """Simulator with the robot posed and settled; sim.time == 0 at return."""
+    spec.validate()
+    ss = np.random.SeedSequence(spec.seed)
+    rng_cond, rng_start, rng_noise = (np.random.default_rng(s) for s in ss.spawn(3))
+    from services.sim import figures as F
+
+    cond = draw(spec.profile, rng_cond, list(F.figures()["meta"]["link_order"]))
+    if spec.slope_deg is not None:
+        cond.slope_deg = float(spec.slope_deg)
+    sd = slope_direction_deg(spec.slope_dir)
+    if sd is not None:
+        cond.slope_dir_deg = sd
+    if spec.friction is not None:
+        cond.friction = float(spec.friction)
+    world = World(friction=cond.friction, slope_deg=cond.slope_deg, slope_dir_deg=cond.slope_dir_deg,
+                  step_height=spec.step_height)
+    cfg = SimConfig(condition=cond, world=world, seed=spec.seed, sensor_noise=spec.sensor_noise)
+    if spec.physics_step is not None:
+        cfg.physics_step = spec.physics_step
+    sim = Simulator(cfg, rng=rng_noise)
+    start = S.setup(sim, S.get(spec.scenario), rng_start)
+    return sim, start, cond

@@ -1,0 +1,99 @@
+"""The NAO V5 figures (urdf/nao_v5_figures.yaml), loaded once, and the project's choices on top.
+
+Everything the simulator knows about the physical robot comes from that file (a copy of the
+sourced figures) plus the few choices made here, each with its reason. The URDF generator and
+the actuator model both read from this module, so a figure is never written down twice.
+"""
+from __future__ import annotations
+
+import functools
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+FIGURES_PATH = ROOT / "urdf" / "nao_v5_figures.yaml"
+URDF_PATH = ROOT / "urdf" / "nao_v5.urdf"
+
+# Effort (torque at stiffness 1) choice: 80 % of the stall torque derived from the motor data
+# (motor stall torque x reduction ratio; the 20 % stands for gearbox losses), but never below
+# NAOqi's own URDF effort. The DC-motor torque/speed line in the actuator model then takes
+# this torque down to zero at the derived no-load speed, so a joint is only this strong at rest.
+EFFORT_FRACTION_OF_STALL = 0.8
+
+# Gripper (LHand/RHand) child links: the real hand joint moves 2 g fingers. The primitive model
+# gives the joint a 2 g link and takes those 2 g from the wrist, so the total mass is unchanged.
+GRIPPER_MASS = 0.002
+
+
+@functools.lru_cache(maxsize=1)
+def figures() -> dict[str, Any]:
+    """The parsed figures file."""
+    with open(FIGURES_PATH, encoding="utf-8") as fh:
+        return yaml.safe_load(fh)
+
+
+def joint_order() -> list[str]:
+    """All 26 NAOqi joint names in NAOqi order (RHipYawPitch included)."""
+    return list(figures()["meta"]["joint_order"])
+
+
+def motor_order() -> list[str]:
+    """The 25 motors: RHipYawPitch is driven by the LHipYawPitch motor."""
+    return [j for j in joint_order() if j != "RHipYawPitch"]
+
+
+def joint(name: str) -> dict[str, Any]:
+    return figures()["joints"][name]
+
+
+def base_name(name: str) -> str:
+    """'LKneePitch' -> 'KneePitch'; 'HeadYaw' stays."""
+    if name[0] in "LR" and name[1:] in figures()["actuators"]["joint_level"]:
+        return name[1:]
+    return name
+
+
+def joint_level(name: str) -> dict[str, float]:
+    """Derived joint-level motor figures for one joint (stall, continuous, no-load speed...)."""
+    cols = figures()["actuators"]["joint_level"]["columns"]
+    vals = figures()["actuators"]["joint_level"][base_name(name)]
+    return dict(zip(cols, vals))
+
+
+def effort(name: str) -> float:
+    """Torque at stiffness 1 [N m]: max(NAOqi effort, 80 % of derived stall)."""
+    jl = joint_level(name)
+    return round(max(joint(name)["effort_urdf"], EFFORT_FRACTION_OF_STALL * jl["stall_torque_Nm"]), 4)
+
+
+def velocity_limit(name: str) -> float:
+    """NAOqi's velocity limit [rad/s] (the hard cap of the servo)."""
+    return float(joint(name)["velocity_limit"])
+
+
+def no_load_speed(name: str) -> float:
+    """Joint speed [rad/s] at which the DC motor's torque reaches zero (derived from the motor)."""
+    return float(joint_level(name)["no_load_speed_rad_s"])
+
+
+def continuous_torque(name: str) -> float:
+    return float(joint_level(name)["continuous_torque_Nm"])
+
+
+def pt2_lag(name: str) -> float | None:
+    """Equivalent lag 2*D*T [s] of B-Human's PT2 fit for a leg joint, or None (no fit)."""
+    table = figures()["actuators"]["joint_response_model"]
+    row = table.get(name)
+    return None if row is None else float(row[4])
+
+
+def limits(name: str) -> tuple[float, float]:
+    j = joint(name)
+    return float(j["lower"]), float(j["upper"])
+
+
+def deg(x: float) -> float:
+    return math.degrees(x)

@@ -1,0 +1,130 @@
+"""Randomization profiles: every range the simulator draws from, in this one place.
+
+A profile turns a seed into a `Condition`: the robot's wear and the world it lies in. The
+nominal robot (profile `none`) is a new NAO V5 as the figures describe it; the others make it
+weaker, slower, looser, hotter and the ground less kind. Nothing here ever makes the robot
+stronger than the figures, except `dr`'s motor strength up to x1.1 (the motor datasheet's
++-8 % stall tolerance rounded), which stays inside the 80 %-of-stall bound.
+
+| profile | what it draws |
+|---|---|
+| none   | nominal robot; friction 0.7 (turf-like); play at B-Human's reference values; no slope |
+| dr     | friction 0.4-1.2, link masses x0.9-1.1, trunk CoM +-1 cm, motor strength x0.8-1.1, servo gain x0.85-1.15, joint offsets +-2 deg, extra delay 0-2 frames, slope 0-2 deg any direction, play 0-3 deg |
+| worn   | the thesis's realistic condition: strength 0.7-1.0 per joint, play 0-6 deg, a lagging HipYawPitch (strength 0.6-0.8, servo gain x0.5-0.7), a hip pitch stuck under load with probability 0.5 (either side), knees and ankles hot (75-105 C) |
+| stress | friction 0.25-1.5, strength 0.7-1.0, slope 0-3 deg any direction, one arm blocked (its shoulder pitch does not move) and that arm's elbow-roll sensor defective with probability 0.5 |
+
+The start pose perturbation and the sensor noise are drawn by the scenario from the same seed,
+under every profile including `none`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from getup_core.joints import INDEX, MOTORS, N_MOTORS
+
+PROFILES = ("none", "dr", "worn", "stress")
+
+DEFAULT_FRICTION = 0.7  # turf-like; B-Human-derived soleFriction 0.7 (figures, foot_sole.friction_hints)
+TRANSPORT_DELAY_FRAMES = 2  # DCM timed-command pipeline: a request acts two frames later
+AMBIENT_C = 30.0  # joint temperature of a robot that has just been switched on, inside its shell
+
+# Play [deg] of a new robot: B-Human jointPlayProvider reference values (figures, joint_play).
+NOMINAL_PLAY_DEG = {"HipPitch": 1.4, "KneePitch": 1.4, "AnklePitch": 1.0}
+NOMINAL_PLAY_OTHER_DEG = 0.5
+
+
+@dataclass
+class Condition:
+    """The robot's state of wear and the world, drawn once per trial."""
+
+    profile: str = "none"
+    friction: float = DEFAULT_FRICTION
+    slope_deg: float = 0.0
+    slope_dir_deg: float = 0.0  # 0 = the robot's head points downhill, 180 = uphill
+    mass_scale: dict[str, float] = field(default_factory=dict)  # link -> factor
+    trunk_com_shift: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    strength: np.ndarray = field(default_factory=lambda: np.ones(N_MOTORS))
+    servo_gain: np.ndarray = field(default_factory=lambda: np.ones(N_MOTORS))
+    offset: np.ndarray = field(default_factory=lambda: np.zeros(N_MOTORS))  # [rad] true = measured + offset
+    play: np.ndarray = field(default_factory=lambda: np.zeros(N_MOTORS))  # [rad] full dead band width
+    extra_delay_frames: int = 0
+    stuck_threshold: np.ndarray = field(default_factory=lambda: np.full(N_MOTORS, np.inf))  # load as a fraction of effort; 0 = blocked
+    sensor_defect: np.ndarray = field(default_factory=lambda: np.zeros(N_MOTORS, bool))  # frozen reading
+    start_temperature: np.ndarray = field(default_factory=lambda: np.full(N_MOTORS, AMBIENT_C))
+
+    def summary(self) -> dict:
+        """The notable parts, for reports."""
+        out = {"profile": self.profile, "friction": round(self.friction, 3),
+               "slope_deg": round(self.slope_deg, 2), "slope_dir_deg": round(self.slope_dir_deg, 1),
+               "extra_delay_frames": self.extra_delay_frames}
+        stuck = [MOTORS[i] for i in range(N_MOTORS) if np.isfinite(self.stuck_threshold[i])]
+        if stuck:
+            out["stuck_under_load"] = stuck
+        defects = [MOTORS[i] for i in range(N_MOTORS) if self.sensor_defect[i]]
+        if defects:
+            out["sensor_defect"] = defects
+        weak = {MOTORS[i]: round(float(self.strength[i]), 2) for i in range(N_MOTORS) if self.strength[i] < 0.9}
+        if weak:
+            out["weak_joints"] = weak
+        hot = {MOTORS[i]: round(float(self.start_temperature[i]), 1) for i in range(N_MOTORS)
+               if self.start_temperature[i] > 60}
+        if hot:
+            out["hot_joints_C"] = hot
+        return out
+
+
+def nominal_play() -> np.ndarray:
+    out = np.full(N_MOTORS, np.radians(NOMINAL_PLAY_OTHER_DEG))
+    for i, name in enumerate(MOTORS):
+        for base, v in NOMINAL_PLAY_DEG.items():
+            if name.endswith(base):
+                out[i] = np.radians(v)
+    return out
+
+
+def _joints(*suffixes: str) -> list[int]:
+    return [i for i, n in enumerate(MOTORS) if any(n.endswith(s) for s in suffixes)]
+
+
+def draw(profile: str, rng: np.random.Generator, links: list[str]) -> Condition:
+    """Draw a Condition for `profile` from `rng`. Raises ValueError for an unknown profile."""
+    if profile not in PROFILES:
+        raise ValueError(f"unknown randomization profile {profile!r} (choose from {', '.join(PROFILES)})")
+    c = Condition(profile=profile, play=nominal_play())
+    if profile == "none":
+        return c
+    if profile == "dr":
+        c.friction = float(rng.uniform(0.4, 1.2))
+        c.mass_scale = {ln: float(rng.uniform(0.9, 1.1)) for ln in links}
+        c.trunk_com_shift = rng.uniform(-0.01, 0.01, 3)
+        c.strength = rng.uniform(0.8, 1.1, N_MOTORS)
+        c.servo_gain = rng.uniform(0.85, 1.15, N_MOTORS)
+        c.offset = np.radians(rng.uniform(-2.0, 2.0, N_MOTORS))
+        c.extra_delay_frames = int(rng.integers(0, 3))
+        c.slope_deg = float(rng.uniform(0.0, 2.0))
+        c.slope_dir_deg = float(rng.uniform(-180.0, 180.0))
+        c.play = np.radians(rng.uniform(0.0, 3.0, N_MOTORS))
+    elif profile == "worn":
+        c.strength = rng.uniform(0.7, 1.0, N_MOTORS)
+        c.play = np.radians(rng.uniform(0.0, 6.0, N_MOTORS))
+        hyp = INDEX["LHipYawPitch"]
+        c.strength[hyp] = rng.uniform(0.6, 0.8)
+        c.servo_gain[hyp] = rng.uniform(0.5, 0.7)
+        if rng.uniform() < 0.5:
+            side = "L" if rng.uniform() < 0.5 else "R"
+            # Stuck while the load exceeds 35-60 % of the joint's torque at stiffness 1.
+            c.stuck_threshold[INDEX[side + "HipPitch"]] = float(rng.uniform(0.35, 0.6))
+        for i in _joints("KneePitch", "AnklePitch", "AnkleRoll"):
+            c.start_temperature[i] = float(rng.uniform(75.0, 105.0))
+    elif profile == "stress":
+        c.friction = float(rng.uniform(0.25, 1.5))
+        c.strength = rng.uniform(0.7, 1.0, N_MOTORS)
+        c.slope_deg = float(rng.uniform(0.0, 3.0))
+        c.slope_dir_deg = float(rng.uniform(-180.0, 180.0))
+        side = "L" if rng.uniform() < 0.5 else "R"
+        c.stuck_threshold[INDEX[side + "ShoulderPitch"]] = 0.0  # blocked: never moves
+        if rng.uniform() < 0.5:
+            c.sensor_defect[INDEX[side + "ElbowRoll"]] = True
+    return c

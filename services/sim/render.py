@@ -1,0 +1,40 @@
+"""PNG snapshots of the simulated robot (PyBullet's TinyRenderer works headless).
+
+The camera looks at the torso from the robot's left side (perpendicular to its head direction),
+so a get-up is seen in profile the way the thesis's figures show it.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+
+def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: str | None = None) -> Path:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    pos, _ = sim.torso_pose()
+    target = [float(pos[0]), float(pos[1]), 0.2]
+    yaw_deg = math.degrees(sim.head_heading)
+    view = sim.client.computeViewMatrixFromYawPitchRoll(target, 1.1, yaw_deg, -15.0, 0.0, 2)
+    proj = sim.client.computeProjectionMatrixFOV(50.0, width / height, 0.05, 5.0)
+    img = sim.client.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER,
+                                    lightDirection=[0.3, 0.4, 1.0], shadow=0)
+    rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig = plt.figure(figsize=(width / 100, height / 100), dpi=100)
+    ax = fig.add_axes([0, 0, 1, 1])
+    ax.imshow(rgb)
+    ax.axis("off")
+    if label:
+        ax.text(6, 18, label, color="black", fontsize=9, family="monospace",
+                bbox={"facecolor": "white", "alpha": 0.7, "edgecolor": "none"})
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -1,0 +1,93 @@
+"""What the NAO measures: joint encoders, IMU (with the board's tilt fusion), FSRs, currents.
+
+Noise and bias magnitudes (seeded per trial):
+- joint angle: the magnetic encoder's resolution, 12 bit (0.088 deg), as noise sigma 0.1 deg;
+- gyro: bias +-0.5 deg/s per axis, noise sigma 0.3 deg/s;
+- accelerometer: noise sigma 0.05 m/s^2, range +-2 g (clipped, as the real sensor saturates);
+- FSR: range 0..25 N (figures, NAO datasheet), noise sigma 0.1 N;
+- torque (from the motor current): noise sigma 2 % of the joint's effort;
+- temperature: reported in whole degrees, like the NAO.
+The torso angles in the frame come from getup_core.imu_fusion, as the NAO's IMU board computes
+them, never from the simulator's ground truth.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from getup_core.imu_fusion import TiltEstimator
+from getup_core.joints import N_MOTORS
+
+ANGLE_NOISE = np.radians(0.1)
+GYRO_BIAS = np.radians(0.5)
+GYRO_NOISE = np.radians(0.3)
+ACCEL_NOISE = 0.05
+ACCEL_RANGE = 2 * 9.81
+FSR_RANGE = 25.0
+FSR_NOISE = 0.1
+TORQUE_NOISE_FRACTION = 0.02
+
+
+class SensorModel:
+    def __init__(self, rng: np.random.Generator, effort: np.ndarray, offset: np.ndarray,
+                 defect: np.ndarray, noise: bool = True) -> None:
+        self.rng = rng
+        self.noise = noise
+        self.effort = effort
+        self.offset = offset
+        self.defect = defect
+        self.frozen: np.ndarray | None = None
+        self.gyro_bias = rng.uniform(-GYRO_BIAS, GYRO_BIAS, 3) if noise else np.zeros(3)
+        self.fusion = TiltEstimator()
+        self.begin_frame()
+
+    NOISE_DRAWS = 2 * N_MOTORS + 3 + 3 + 4 + 4  # one batch of normals per frame, in this order
+
+    def begin_frame(self) -> None:
+        """Draw this frame's noise in one call (fixed order, so a seed gives the same frame)."""
+        self._z = self.rng.standard_normal(self.NOISE_DRAWS) if self.noise else np.zeros(self.NOISE_DRAWS)
+        self._k = 0
+
+    def _n(self, sigma: float | np.ndarray, size: int) -> np.ndarray:
+        z = self._z[self._k:self._k + size]
+        self._k += size
+        return z * sigma
+
+    def joint_angles(self, q_true: np.ndarray) -> np.ndarray:
+        q = q_true - self.offset + self._n(ANGLE_NOISE, N_MOTORS)
+        if self.defect.any():
+            if self.frozen is None:
+                self.frozen = q.copy()
+            q = np.where(self.defect, self.frozen, q)
+        return q
+
+    def torque(self, applied: np.ndarray) -> np.ndarray:
+        return applied + self._n(TORQUE_NOISE_FRACTION * self.effort, N_MOTORS)
+
+    def imu(self, omega_torso: np.ndarray, specific_force: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float]:
+        gyro = omega_torso + self.gyro_bias + self._n(GYRO_NOISE, 3)
+        accel = np.clip(specific_force + self._n(ACCEL_NOISE, 3), -ACCEL_RANGE, ACCEL_RANGE)
+        pitch, roll = self.fusion.update(gyro, accel)
+        return gyro, accel, pitch, roll
+
+    def reset_fusion(self, specific_force: np.ndarray) -> None:
+        self.fusion.reset(specific_force)
+
+    def fsr(self, forces: np.ndarray) -> np.ndarray:
+        return np.clip(forces + self._n(FSR_NOISE, 4), 0.0, FSR_RANGE)
+
+
+def fsr_split(points: list[tuple[np.ndarray, float]], fsr_xy: np.ndarray) -> np.ndarray:
+    """Distribute contact normal forces (point in the foot frame, force) onto 4 FSRs.
+
+    fsr_xy: 4x2 positions (FL, FR, RL, RR). Bilinear weights over the FSR rectangle, the point
+    clamped into it: a force at a corner loads that sensor only.
+    """
+    out = np.zeros(4)
+    x_front, x_rear = fsr_xy[0, 0], fsr_xy[2, 0]
+    y_left = 0.5 * (fsr_xy[0, 1] + fsr_xy[2, 1])
+    y_right = 0.5 * (fsr_xy[1, 1] + fsr_xy[3, 1])
+    for p, f in points:
+        a = float(np.clip((p[0] - x_rear) / (x_front - x_rear), 0.0, 1.0))  # 1 = front
+        b = float(np.clip((p[1] - y_right) / (y_left - y_right), 0.0, 1.0))  # 1 = left
+        out += f * np.array([a * b, a * (1 - b), (1 - a) * b, (1 - a) * (1 - b)])
+    return out

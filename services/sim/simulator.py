@@ -1,0 +1,366 @@
+"""The simulated NAO V5 in PyBullet: one robot, one world, stepped in 10 ms frames.
+
+`Simulator.step(request)` takes a JointRequest, runs one frame of physics (several substeps,
+the actuator law applied in each), and returns the SensorFrame the robot measured. The
+ground truth (`ground_truth()`) is for evaluation only; the controller never sees it.
+
+Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 30
+solver iterations. The feasibility runs saw no difference in get-up outcome between 1, 2 and
+5 ms; the contact-sensitive checks in tests (scenarios settle to their orientations, standing
+holds still) pass at 5 ms, and it is what makes >= 15x real time possible on one core.
+"""
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+import pybullet as pb
+from pybullet_utils import bullet_client
+
+from getup_core.imu_fusion import angles_from_up
+from getup_core.joints import INDEX, MOTORS, N_MOTORS
+from getup_core.messages import FRAME_SECONDS, GroundTruth, JointRequest, SensorFrame
+
+from . import figures as F
+from . import quiet_stdout
+from . import urdf_gen
+from .actuators import ActuatorParams, Actuators
+from .profiles import Condition
+from .sensors import SensorModel, fsr_split
+from .world import CHEST_OFFSET, World
+
+PHYSICS_STEP = 0.005
+SOLVER_ITERATIONS = 30
+
+
+@dataclass
+class SimConfig:
+    condition: Condition = field(default_factory=Condition)
+    world: World = field(default_factory=World)
+    seed: int = 0
+    sensor_noise: bool = True
+    physics_step: float = PHYSICS_STEP
+    solver_iterations: int = SOLVER_ITERATIONS
+
+
+def _quat_matrix(q) -> np.ndarray:
+    return np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)
+
+
+class Simulator:
+    """One NAO on a floor. Not thread-safe; one instance per process thread."""
+
+    def __init__(self, config: SimConfig | None = None, rng: np.random.Generator | None = None) -> None:
+        self.cfg = config or SimConfig()
+        self.cfg.world.validate()
+        self.rng = rng if rng is not None else np.random.default_rng(self.cfg.seed)
+        with quiet_stdout():
+            self.client = bullet_client.BulletClient(connection_mode=pb.DIRECT)
+        c = self.client
+        self.substeps = int(round(FRAME_SECONDS / self.cfg.physics_step))
+        if self.substeps < 1 or abs(self.substeps * self.cfg.physics_step - FRAME_SECONDS) > 1e-9:
+            raise ValueError(f"physics step {self.cfg.physics_step} s must divide the 10 ms frame")
+        c.setPhysicsEngineParameter(fixedTimeStep=self.cfg.physics_step, numSubSteps=0,
+                                    numSolverIterations=self.cfg.solver_iterations,
+                                    deterministicOverlappingPairs=1)
+        self.frame = 0
+        self.time = 0.0
+        self._build_world()
+        self._load_robot()
+        self.params = ActuatorParams.nominal()
+        cond = self.cfg.condition
+        self.act = Actuators(self.params, cond)
+        self.sensors = SensorModel(self.rng, self.params.effort, cond.offset, cond.sensor_defect,
+                                   noise=self.cfg.sensor_noise)
+        self.head_heading = 0.0
+        self.set_gravity_heading(0.0)
+        self._prev_imu_velocity: np.ndarray | None = None
+        self._state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._contacts: list | None = None
+        self._imu_local = np.array(F.figures()["sensors"]["imu"]["accelerometer_xyz"])
+        self.last_frame: SensorFrame | None = None
+        self.physics_seconds = 0.0  # wall time spent stepping (for the real-time factor)
+
+    # ----------------------------------------------------------------- building
+    def _build_world(self) -> None:
+        c = self.client
+        w = self.cfg.world
+        plane = c.createCollisionShape(pb.GEOM_PLANE)
+        self.floor = c.createMultiBody(0, plane)
+        c.changeDynamics(self.floor, -1, lateralFriction=w.friction, restitution=0.0)
+        self.ground_bodies = [self.floor]
+        self.step_body = None
+
+    def _add_step(self) -> None:
+        """A raised slab beyond `step_distance` in the robot's head direction (after posing)."""
+        w = self.cfg.world
+        if w.step_height <= 0:
+            return
+        c = self.client
+        half = [1.0, 2.0, w.step_height / 2]
+        shape = c.createCollisionShape(pb.GEOM_BOX, halfExtents=half)
+        vis = c.createVisualShape(pb.GEOM_BOX, halfExtents=half, rgbaColor=[0.3, 0.6, 0.3, 1])
+        pos, _ = self.torso_pose()
+        hd = np.array([math.cos(self.head_heading), math.sin(self.head_heading), 0.0])
+        centre = np.array([pos[0], pos[1], 0.0]) + hd * (w.step_distance + half[0])
+        centre[2] = w.step_height / 2
+        self.step_body = c.createMultiBody(0, shape, vis, centre.tolist(),
+                                           pb.getQuaternionFromEuler([0, 0, self.head_heading]))
+        c.changeDynamics(self.step_body, -1, lateralFriction=w.friction)
+        self.ground_bodies.append(self.step_body)
+
+    def _load_robot(self) -> None:
+        c = self.client
+        cond = self.cfg.condition
+        flags = pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_USE_SELF_COLLISION | pb.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT
+        if cond.mass_scale or np.any(cond.trunk_com_shift):
+            text = urdf_gen.generate(cond.mass_scale, cond.trunk_com_shift)
+            fd, path = tempfile.mkstemp(suffix=".urdf")
+            with os.fdopen(fd, "w") as fh:
+                fh.write(text)
+            self.robot = c.loadURDF(path, [0, 0, 1], flags=flags)
+            os.unlink(path)
+        else:
+            self.robot = c.loadURDF(str(F.URDF_PATH), [0, 0, 1], flags=flags)
+        n = c.getNumJoints(self.robot)
+        self.link_names = {-1: "torso"}
+        self.joint_index: dict[str, int] = {}
+        self.link_index: dict[str, int] = {"torso": -1}
+        for j in range(n):
+            info = c.getJointInfo(self.robot, j)
+            self.joint_index[info[1].decode()] = j
+            self.link_names[j] = info[12].decode()
+            self.link_index[info[12].decode()] = j
+        self.motor_ids = [self.joint_index[m] for m in MOTORS]
+        self.rhyp = self.joint_index["RHipYawPitch"]
+        all_ids = list(range(n))
+        c.setJointMotorControlArray(self.robot, all_ids, pb.VELOCITY_CONTROL, forces=[0.0] * n)
+        for j in range(-1, n):
+            c.changeDynamics(self.robot, j, lateralFriction=self.cfg.world.friction, linearDamping=0.0,
+                             angularDamping=0.0, jointDamping=0.0, restitution=0.0)
+        for a, b, _why in urdf_gen.SELF_COLLISION_EXCLUDE:
+            c.setCollisionFilterPair(self.robot, self.robot, self.link_index[a], self.link_index[b], 0)
+        # One motor drives both HipYawPitch joints: a gear constraint with ratio -1 keeps them equal.
+        self.gear = gear = c.createConstraint(self.robot, self.joint_index["LHipYawPitch"], self.robot, self.rhyp,
+                                  pb.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0])
+        c.changeConstraint(gear, gearRatio=-1, maxForce=200, erp=1.0)
+        # inertial frame of the base relative to the torso link frame
+        info = c.getDynamicsInfo(self.robot, -1)
+        self._base_local = (info[3], info[4])
+        self._base_local_inv = pb.invertTransform(info[3], info[4])
+        self.masses = np.array([c.getDynamicsInfo(self.robot, j)[0] for j in range(-1, n)])
+        self.total_mass = float(self.masses.sum())
+        fsr = F.figures()["sensors"]["fsr"]
+        self.fsr_xy = {side: np.array([fsr[side][k] for k in ("FL", "FR", "RL", "RR")]) for side in ("left", "right")}
+        self.foot_links = {"left": self.link_index["l_ankle"], "right": self.link_index["r_ankle"]}
+        self.sole_z = -F.figures()["kinematic_lengths"]["FootHeight"]
+
+    # ----------------------------------------------------------------- poses
+    def set_gravity_heading(self, head_heading: float) -> None:
+        """Tilt gravity for the slope, relative to the robot's head direction (world heading)."""
+        self.head_heading = head_heading
+        self.gravity = self.cfg.world.gravity(head_heading)
+        self.client.setGravity(*self.gravity.tolist())
+        self.up = -self.gravity / np.linalg.norm(self.gravity)
+
+    def torso_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """Torso link frame origin and quaternion in the world."""
+        pos, orn = self.client.getBasePositionAndOrientation(self.robot)
+        p, q = pb.multiplyTransforms(pos, orn, *self._base_local_inv)
+        return np.array(p), np.array(q)
+
+    def set_pose(self, angles: np.ndarray, torso_pos, torso_quat) -> None:
+        """Teleport: joint angles (true, MOTORS order), torso pose; all velocities zero."""
+        c = self.client
+        for i, j in enumerate(self.motor_ids):
+            c.resetJointState(self.robot, j, float(angles[i]), 0.0)
+        c.resetJointState(self.robot, self.rhyp, float(angles[INDEX["LHipYawPitch"]]), 0.0)
+        p, q = pb.multiplyTransforms(list(torso_pos), list(torso_quat), *self._base_local)
+        c.resetBasePositionAndOrientation(self.robot, p, q)
+        c.resetBaseVelocity(self.robot, [0, 0, 0], [0, 0, 0])
+        self._state = None
+        self._contacts = None
+
+    def pin_torso(self, height: float = 0.6) -> None:
+        """Test rig: hold the torso upright in the air (fixed constraint), limbs hanging free."""
+        pos = [0.0, 0.0, height]
+        self.set_pose(self.true_joint_angles(), pos, [0, 0, 0, 1])
+        p, q = pb.multiplyTransforms(pos, [0, 0, 0, 1], *self._base_local)
+        self.client.createConstraint(self.robot, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], p,
+                                     childFrameOrientation=q)
+
+    def lowest_point(self) -> float:
+        c = self.client
+        return min(c.getAABB(self.robot, j)[0][2] for j in range(-1, c.getNumJoints(self.robot)))
+
+    def self_penetration(self, tolerance: float = 0.003) -> list[tuple[str, str, float]]:
+        """Robot link pairs that interpenetrate deeper than `tolerance` (colliding pairs only)."""
+        c = self.client
+        c.performCollisionDetection()
+        out = {}
+        for cp in c.getContactPoints(self.robot, self.robot):
+            if cp[8] < -tolerance:
+                key = tuple(sorted((self.link_names[cp[3]], self.link_names[cp[4]])))
+                out[key] = min(out.get(key, 0.0), cp[8])
+        return [(a, b, d) for (a, b), d in out.items()]
+
+    # ----------------------------------------------------------------- stepping
+    def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        q, qd, _, tau = zip(*self.client.getJointStates(self.robot, self.motor_ids))
+        return np.array(q), np.array(qd), np.array(tau)
+
+    def hold(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
+        """Make `angles` the request in effect now (no pipeline delay), e.g. after posing."""
+        self.act.reset_hold(angles, stiffness)
+
+    def step(self, request: JointRequest) -> SensorFrame:
+        """One 10 ms frame: the servo law is re-evaluated in every physics substep."""
+        t0 = _time.perf_counter()
+        c = self.client
+        self.act.command(request.angles, request.stiffness)
+        self.act.begin_frame()
+        self.sensors.begin_frame()
+        if self._state is None:
+            self._state = self.joint_states()
+        q, qd, applied = self._state
+        tau_sum = np.zeros(N_MOTORS)
+        for k in range(self.substeps):
+            v, cap = self.act.substep(q, qd, applied)
+            c.setJointMotorControlArray(self.robot, self.motor_ids, pb.VELOCITY_CONTROL,
+                                        targetVelocities=v.tolist(), forces=cap.tolist())
+            self._apply_pushes(self.time + k * self.cfg.physics_step)
+            c.stepSimulation()
+            q, qd, applied = self.joint_states()
+            tau_sum += applied
+        self._state = (q, qd, applied)
+        self._contacts = None
+        torque = tau_sum / self.substeps
+        self.act.end_frame(torque)
+        self.frame += 1
+        self.time = self.frame * FRAME_SECONDS
+        frame = self._measure(q, torque)
+        self.physics_seconds += _time.perf_counter() - t0
+        self.last_frame = frame
+        return frame
+
+    def _apply_pushes(self, t: float) -> None:
+        for push in self.cfg.world.pushes:
+            if push.time <= t < push.time + push.duration:
+                pos, quat = self.torso_pose()
+                R = _quat_matrix(quat)
+                fwd = R[:, 0].copy()
+                fwd[2] = 0.0
+                n = np.linalg.norm(fwd)
+                if n < 1e-6:
+                    continue
+                sign = -1.0 if push.direction == "front" else 1.0
+                force = sign * fwd / n * (push.impulse / push.duration)
+                point = pos + R @ CHEST_OFFSET
+                self.client.applyExternalForce(self.robot, -1, force.tolist(), point.tolist(), pb.WORLD_FRAME)
+
+    def _imu_kinematics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(angular velocity in the torso frame, IMU point velocity in the world, torso rotation)."""
+        c = self.client
+        v_com, w = c.getBaseVelocity(self.robot)
+        com_pos, orn = c.getBasePositionAndOrientation(self.robot)
+        pos, quat = pb.multiplyTransforms(com_pos, orn, *self._base_local_inv)
+        R = _quat_matrix(quat)
+        r = np.array(pos) + R @ self._imu_local - np.array(com_pos)
+        wx, wy, wz = w
+        v_imu = np.array([v_com[0] + wy * r[2] - wz * r[1], v_com[1] + wz * r[0] - wx * r[2],
+                          v_com[2] + wx * r[1] - wy * r[0]])
+        return R.T @ np.array(w), v_imu, R
+
+    def specific_force(self, v_imu: np.ndarray, R: np.ndarray) -> np.ndarray:
+        if self._prev_imu_velocity is None:
+            a = np.zeros(3)
+        else:
+            a = (v_imu - self._prev_imu_velocity) / FRAME_SECONDS
+        self._prev_imu_velocity = v_imu
+        return R.T @ (a - self.gravity)
+
+    def reset_imu(self) -> None:
+        """Start the IMU filter at rest from the current state (after posing/settling)."""
+        _, v_imu, R = self._imu_kinematics()
+        self._prev_imu_velocity = v_imu
+        self.sensors.reset_fusion(R.T @ (-self.gravity))
+
+    def ground_contacts(self) -> list:
+        """Contact points between the robot and the ground (floor, step), once per frame."""
+        if self._contacts is None:
+            self._contacts = [cp for body in self.ground_bodies
+                              for cp in self.client.getContactPoints(self.robot, body)]
+        return self._contacts
+
+    def _foot_forces(self) -> dict[str, np.ndarray]:
+        c = self.client
+        contacts = self.ground_contacts()
+        out = {}
+        for side, link in self.foot_links.items():
+            pts = []
+            mine = [cp for cp in contacts if cp[3] == link]
+            if mine:
+                st = c.getLinkState(self.robot, link)
+                inv = pb.invertTransform(st[4], st[5])
+                for cp in mine:
+                    local, _ = pb.multiplyTransforms(inv[0], inv[1], cp[5], [0, 0, 0, 1])
+                    pts.append((local, cp[9]))
+            out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_xy[side]))
+        return out
+
+    def _measure(self, q_true: np.ndarray, torque: np.ndarray) -> SensorFrame:
+        omega, v_imu, R = self._imu_kinematics()
+        gyro, accel, pitch, roll = self.sensors.imu(omega, self.specific_force(v_imu, R))
+        feet = self._foot_forces()
+        return SensorFrame(
+            frame=self.frame, time=self.time,
+            q=self.sensors.joint_angles(q_true),
+            q_request=self.act.target.copy(),
+            stiffness=self.act.stiffness_effective.copy(),
+            torque=self.sensors.torque(torque),
+            temperature=np.round(self.act.temperature),
+            gyro=gyro, accel=accel, torso_pitch=pitch, torso_roll=roll,
+            fsr_left=feet["left"], fsr_right=feet["right"],
+        )
+
+    # ----------------------------------------------------------------- ground truth
+    def contact_links(self) -> tuple[str, ...]:
+        return tuple(sorted({self.link_names[cp[3]] for cp in self.ground_contacts()}))
+
+    def com(self) -> np.ndarray:
+        c = self.client
+        n = c.getNumJoints(self.robot)
+        pts = [np.array(c.getBasePositionAndOrientation(self.robot)[0])]
+        for st in c.getLinkStates(self.robot, list(range(n))):
+            pts.append(np.array(st[0]))
+        return (self.masses[:, None] * np.array(pts)).sum(0) / self.total_mass
+
+    def true_angles(self) -> tuple[float, float]:
+        _, quat = self.torso_pose()
+        return angles_from_up(_quat_matrix(quat).T @ self.up)
+
+    def ground_truth(self) -> GroundTruth:
+        pos, quat = self.torso_pose()
+        pitch, roll = self.true_angles()
+        return GroundTruth(time=self.time, torso_position=pos, torso_quaternion=quat,
+                           torso_pitch=pitch, torso_roll=roll, com=self.com(),
+                           contact_links=self.contact_links())
+
+    def true_joint_angles(self) -> np.ndarray:
+        return self.joint_states()[0]
+
+    def close(self) -> None:
+        try:
+            self.client.disconnect()
+        except pb.error:
+            pass
+
+    def __enter__(self) -> "Simulator":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

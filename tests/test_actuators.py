@@ -1,0 +1,123 @@
+"""The simulated joints are as weak, slow, delayed, loose and heat-limited as configured."""
+import math
+
+import numpy as np
+import pytest
+
+from getup_core.joints import INDEX, N_MOTORS
+from services.sim.actuators import heat_limit
+from services.sim.profiles import TRANSPORT_DELAY_FRAMES, Condition, nominal_play
+from tests.conftest import run
+
+ARM_FORWARD = np.zeros(N_MOTORS)  # zero pose: arms straight forward, horizontal: gravity loads ShoulderPitch
+SP = INDEX["LShoulderPitch"]
+
+
+def _stiff(v):
+    return np.full(N_MOTORS, v)
+
+
+def _sag_deg(frames, j=SP):
+    return math.degrees(frames[-1].q[j])  # + = arm moved down (pitch axis y, gravity pulls it down)
+
+
+def test_low_stiffness_sags_under_a_load_held_at_full_stiffness(rig):
+    strong = _sag_deg(run(rig(), ARM_FORWARD, _stiff(1.0), 150))
+    weak = _sag_deg(run(rig(), ARM_FORWARD, _stiff(0.2), 150))
+    assert abs(strong) < 1.0, f"at stiffness 1 the arm should hold, sagged {strong:.2f} deg"
+    assert weak > 30.0, f"at stiffness 0.2 the arm should sag a lot, sagged {weak:.2f} deg"
+
+
+@pytest.mark.parametrize("extra", [0, 2])
+def test_measured_delay_equals_configured(rig, extra):
+    cond = Condition(play=np.zeros(N_MOTORS), extra_delay_frames=extra)
+    sim = rig(cond)
+    j = INDEX["HeadYaw"]
+    run(sim, np.zeros(N_MOTORS), _stiff(1.0), 30)
+    target = np.zeros(N_MOTORS)
+    target[j] = math.radians(10)
+    frames = run(sim, target, _stiff(1.0), 20)
+    moved = [k for k, f in enumerate(frames) if abs(math.degrees(f.q[j])) > 0.05]
+    assert moved[0] == TRANSPORT_DELAY_FRAMES + extra
+    # total lag (dead time + servo) to 63 % of the step: 30-40 ms for the nominal robot
+    if extra == 0:
+        y = np.array([math.degrees(f.q[j]) for f in frames]) / 10.0
+        k = int(np.argmax(y >= 0.632))
+        t63 = (k - 1 + (0.632 - y[k - 1]) / (y[k] - y[k - 1]) + 1) * 10.0  # frame k ends at (k+1)*10 ms
+        assert 30.0 <= t63 <= 40.0, f"63 % rise after {t63:.1f} ms"
+
+
+def test_play_is_a_dead_band(rig):
+    loose = Condition(play=nominal_play())
+    loose.play[SP] = math.radians(6.0)
+    tight = Condition(play=np.zeros(N_MOTORS))
+    sag_loose = _sag_deg(run(rig(loose), ARM_FORWARD, _stiff(1.0), 100))
+    sag_tight = _sag_deg(run(rig(tight), ARM_FORWARD, _stiff(1.0), 100))
+    assert abs(sag_tight) < 0.5
+    assert sag_loose == pytest.approx(3.0, abs=0.6), "a loaded joint sits half the play short, on the load's side"
+
+
+def test_heat_limits_stiffness_and_softens_a_loaded_joint(rig):
+    assert heat_limit(np.array([50.0]))[0] == 1.0
+    assert heat_limit(np.array([90.0]))[0] == pytest.approx(0.7)
+    assert heat_limit(np.array([120.0]))[0] == 0.0
+    cool = Condition(play=nominal_play())
+    hot = Condition(play=nominal_play())
+    hot.start_temperature[SP] = 116.0  # heat limit about 0.2
+    f_cool = run(rig(cool), ARM_FORWARD, _stiff(1.0), 150)
+    f_hot = run(rig(hot), ARM_FORWARD, _stiff(1.0), 150)
+    assert abs(_sag_deg(f_cool)) < 1.0
+    assert _sag_deg(f_hot) > 30.0
+    assert f_hot[-1].stiffness[SP] < 0.3 and f_cool[-1].stiffness[SP] == 1.0
+    # holding the load warms the joint; an unloaded joint (head yaw) does not
+    t0 = f_cool[0].temperature
+    more = run(rig(cool), ARM_FORWARD, _stiff(1.0), 600)
+    sim_temp = more[-1]
+    assert sim_temp.temperature[SP] >= t0[SP]
+
+
+def test_temperature_rises_under_load():
+    from services.sim.actuators import ActuatorParams, Actuators
+    act = Actuators(ActuatorParams.nominal(), Condition())
+    load = np.zeros(N_MOTORS)
+    load[SP] = 1.5  # N m, above the continuous torque
+    for _ in range(6000):  # 60 s
+        act.end_frame(load)
+    assert act.temperature[SP] > 40.0
+    assert act.temperature[INDEX["HeadYaw"]] == pytest.approx(30.0)
+
+
+def test_hip_yaw_pitch_coupling_holds_under_load(rig):
+    sim = rig()
+    target = np.zeros(N_MOTORS)
+    target[INDEX["LHipYawPitch"]] = math.radians(-40)
+    target[INDEX["LHipPitch"]] = target[INDEX["RHipPitch"]] = math.radians(-60)
+    run(sim, target, _stiff(1.0), 100)
+    q = sim.client.getJointState(sim.robot, sim.joint_index["LHipYawPitch"])[0]
+    r = sim.client.getJointState(sim.robot, sim.joint_index["RHipYawPitch"])[0]
+    assert math.degrees(q) == pytest.approx(-40, abs=2.0)
+    assert math.degrees(r - q) == pytest.approx(0.0, abs=0.5)
+
+
+def test_stuck_joint_does_not_move_under_load(rig):
+    cond = Condition(play=nominal_play())
+    cond.stuck_threshold[SP] = 0.2  # stuck while the load exceeds 20 % of its effort
+    sim = rig(cond)
+    target = ARM_FORWARD.copy()
+    target[SP] = math.radians(-60)  # lifting the arm against gravity
+    frames = run(sim, target, _stiff(1.0), 100)
+    assert abs(math.degrees(frames[-1].q[SP])) < 3.0, "the stuck joint should not lift the arm"
+    free = run(rig(), target, _stiff(1.0), 100)
+    assert math.degrees(free[-1].q[SP]) < -55.0
+
+
+def test_defective_sensor_freezes_the_reading(rig):
+    cond = Condition(play=nominal_play())
+    cond.sensor_defect[INDEX["LElbowRoll"]] = True
+    sim = rig(cond)
+    target = np.zeros(N_MOTORS)
+    target[INDEX["LElbowRoll"]] = math.radians(-60)
+    frames = run(sim, target, _stiff(1.0), 60)
+    true = sim.true_joint_angles()[INDEX["LElbowRoll"]]
+    assert math.degrees(true) == pytest.approx(-60, abs=3)
+    assert abs(math.degrees(frames[-1].q[INDEX["LElbowRoll"]] - frames[0].q[INDEX["LElbowRoll"]])) < 0.01
