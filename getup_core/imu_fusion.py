@@ -39,19 +39,31 @@ class TiltEstimator:
         self.up = np.asarray(accel, float) / n if n > 1e-6 else np.array([0.0, 0.0, 1.0])
 
     def update(self, gyro: np.ndarray, accel: np.ndarray) -> tuple[float, float]:
+        """One frame: rotate the up vector with the gyro, then correct it towards the accelerometer.
+
+        Written with plain floats: it runs every 10 ms and numpy's per-call overhead dominates
+        for 3-vectors.
+        """
         if self.up is None:
             self.reset(accel)
-        up = self.up
-        # A vector fixed in the world, seen from a frame rotating with omega: du/dt = -omega x u.
-        w = np.asarray(gyro, float)
-        angle = float(np.linalg.norm(w)) * self.dt
+        ux, uy, uz = (float(v) for v in self.up)
+        wx, wy, wz = (float(v) for v in gyro)
+        wn = math.sqrt(wx * wx + wy * wy + wz * wz)
+        angle = wn * self.dt
         if angle > 1e-12:
-            k = -w / np.linalg.norm(w)
-            up = (up * math.cos(angle) + np.cross(k, up) * math.sin(angle)
-                  + k * float(np.dot(k, up)) * (1.0 - math.cos(angle)))
-        n = float(np.linalg.norm(accel))
+            # Rodrigues rotation about k = -w/|w| by angle (du/dt = -w x u for a world-fixed u).
+            kx, ky, kz = -wx / wn, -wy / wn, -wz / wn
+            c, s = math.cos(angle), math.sin(angle)
+            dot = kx * ux + ky * uy + kz * uz
+            cx, cy, cz = ky * uz - kz * uy, kz * ux - kx * uz, kx * uy - ky * ux
+            ux, uy, uz = (ux * c + cx * s + kx * dot * (1 - c), uy * c + cy * s + ky * dot * (1 - c),
+                          uz * c + cz * s + kz * dot * (1 - c))
+        ax, ay, az = (float(v) for v in accel)
+        n = math.sqrt(ax * ax + ay * ay + az * az)
         if abs(n - G) < self.accept * G:
-            up = up + self.gain * (np.asarray(accel, float) / n - up)
-        up = up / np.linalg.norm(up)
-        self.up = up
-        return angles_from_up(up)
+            g = self.gain
+            ux, uy, uz = ux + g * (ax / n - ux), uy + g * (ay / n - uy), uz + g * (az / n - uz)
+        m = math.sqrt(ux * ux + uy * uy + uz * uz)
+        ux, uy, uz = ux / m, uy / m, uz / m
+        self.up = np.array([ux, uy, uz])
+        return math.atan2(-ux, uz), math.atan2(uy, math.hypot(ux, uz))

@@ -107,6 +107,8 @@ def cmd_bench(args) -> int:
 
     if args.what == "sim":
         out = bench.bench_sim(seconds=args.seconds)
+    elif args.what == "physics":
+        out = bench.bench_physics()
     elif args.what == "controller":
         out = bench.bench_controller()
     else:  # pragma: no cover - argparse restricts choices
@@ -135,8 +137,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(fn=cmd_sim)
 
     p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
-    p.add_argument("what", choices=["sim", "controller"])
-    p.add_argument("--seconds", type=float, default=20.0, help="simulated seconds (sim)")
+    p.add_argument("what", choices=["sim", "physics", "controller"])
+    p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run (sim)")
     p.add_argument("--json", default=None, metavar="FILE")
     p.set_defaults(fn=cmd_bench)
 

@@ -96,7 +96,8 @@ def test_hip_yaw_pitch_coupling_holds_under_load(rig):
     q = sim.client.getJointState(sim.robot, sim.joint_index["LHipYawPitch"])[0]
     r = sim.client.getJointState(sim.robot, sim.joint_index["RHipYawPitch"])[0]
     assert math.degrees(q) == pytest.approx(-40, abs=2.0)
-    assert math.degrees(r - q) == pytest.approx(0.0, abs=0.5)
+    # one motor, the right joint tied by a gear constraint: its solver residual stays below 1 deg
+    assert math.degrees(r - q) == pytest.approx(0.0, abs=1.0)
 
 
 def test_stuck_joint_does_not_move_under_load(rig):

@@ -82,12 +82,15 @@ def fsr_split(points: list[tuple[np.ndarray, float]], fsr_xy: np.ndarray) -> np.
     fsr_xy: 4x2 positions (FL, FR, RL, RR). Bilinear weights over the FSR rectangle, the point
     clamped into it: a force at a corner loads that sensor only.
     """
-    out = np.zeros(4)
-    x_front, x_rear = fsr_xy[0, 0], fsr_xy[2, 0]
-    y_left = 0.5 * (fsr_xy[0, 1] + fsr_xy[2, 1])
-    y_right = 0.5 * (fsr_xy[1, 1] + fsr_xy[3, 1])
+    x_front, x_rear = float(fsr_xy[0, 0]), float(fsr_xy[2, 0])
+    y_left = 0.5 * float(fsr_xy[0, 1] + fsr_xy[2, 1])
+    y_right = 0.5 * float(fsr_xy[1, 1] + fsr_xy[3, 1])
+    fl = fr = rl = rr = 0.0
     for p, f in points:
-        a = float(np.clip((p[0] - x_rear) / (x_front - x_rear), 0.0, 1.0))  # 1 = front
-        b = float(np.clip((p[1] - y_right) / (y_left - y_right), 0.0, 1.0))  # 1 = left
-        out += f * np.array([a * b, a * (1 - b), (1 - a) * b, (1 - a) * (1 - b)])
-    return out
+        a = min(1.0, max(0.0, (p[0] - x_rear) / (x_front - x_rear)))  # 1 = front
+        b = min(1.0, max(0.0, (p[1] - y_right) / (y_left - y_right)))  # 1 = left
+        fl += f * a * b
+        fr += f * a * (1 - b)
+        rl += f * (1 - a) * b
+        rr += f * (1 - a) * (1 - b)
+    return np.array([fl, fr, rl, rr])

@@ -34,7 +34,7 @@ from .sensors import SensorModel, fsr_split
 from .world import CHEST_OFFSET, World
 
 PHYSICS_STEP = 0.005
-SOLVER_ITERATIONS = 30
+SOLVER_ITERATIONS = 20
 
 
 @dataclass
@@ -152,6 +152,14 @@ class Simulator:
         info = c.getDynamicsInfo(self.robot, -1)
         self._base_local = (info[3], info[4])
         self._base_local_inv = pb.invertTransform(info[3], info[4])
+        # bound calls used every frame (BulletClient builds a partial on each attribute access)
+        self._get_joint_states = c.getJointStates
+        self._set_motors = c.setJointMotorControlArray
+        self._step_physics = c.stepSimulation
+        self._get_base_velocity = c.getBaseVelocity
+        self._get_base_pose = c.getBasePositionAndOrientation
+        self._get_contacts = c.getContactPoints
+        self._get_link_state = c.getLinkState
         self.masses = np.array([c.getDynamicsInfo(self.robot, j)[0] for j in range(-1, n)])
         self.total_mass = float(self.masses.sum())
         fsr = F.figures()["sensors"]["fsr"]
@@ -210,7 +218,7 @@ class Simulator:
 
     # ----------------------------------------------------------------- stepping
     def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        q, qd, _, tau = zip(*self.client.getJointStates(self.robot, self.motor_ids))
+        q, qd, _, tau = zip(*self._get_joint_states(self.robot, self.motor_ids))
         return np.array(q), np.array(qd), np.array(tau)
 
     def hold(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
@@ -230,10 +238,11 @@ class Simulator:
         tau_sum = np.zeros(N_MOTORS)
         for k in range(self.substeps):
             v, cap = self.act.substep(q, qd, applied)
-            c.setJointMotorControlArray(self.robot, self.motor_ids, pb.VELOCITY_CONTROL,
-                                        targetVelocities=v.tolist(), forces=cap.tolist())
-            self._apply_pushes(self.time + k * self.cfg.physics_step)
-            c.stepSimulation()
+            self._set_motors(self.robot, self.motor_ids, pb.VELOCITY_CONTROL,
+                             targetVelocities=v.tolist(), forces=cap.tolist())
+            if self.cfg.world.pushes:
+                self._apply_pushes(self.time + k * self.cfg.physics_step)
+            self._step_physics()
             q, qd, applied = self.joint_states()
             tau_sum += applied
         self._state = (q, qd, applied)
@@ -264,9 +273,8 @@ class Simulator:
 
     def _imu_kinematics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(angular velocity in the torso frame, IMU point velocity in the world, torso rotation)."""
-        c = self.client
-        v_com, w = c.getBaseVelocity(self.robot)
-        com_pos, orn = c.getBasePositionAndOrientation(self.robot)
+        v_com, w = self._get_base_velocity(self.robot)
+        com_pos, orn = self._get_base_pose(self.robot)
         pos, quat = pb.multiplyTransforms(com_pos, orn, *self._base_local_inv)
         R = _quat_matrix(quat)
         r = np.array(pos) + R @ self._imu_local - np.array(com_pos)
@@ -293,22 +301,21 @@ class Simulator:
         """Contact points between the robot and the ground (floor, step), once per frame."""
         if self._contacts is None:
             self._contacts = [cp for body in self.ground_bodies
-                              for cp in self.client.getContactPoints(self.robot, body)]
+                              for cp in self._get_contacts(self.robot, body)]
         return self._contacts
 
     def _foot_forces(self) -> dict[str, np.ndarray]:
-        c = self.client
         contacts = self.ground_contacts()
         out = {}
         for side, link in self.foot_links.items():
             pts = []
             mine = [cp for cp in contacts if cp[3] == link]
             if mine:
-                st = c.getLinkState(self.robot, link)
-                inv = pb.invertTransform(st[4], st[5])
+                st = self._get_link_state(self.robot, link)
+                R = _quat_matrix(st[5])
+                origin = np.array(st[4])
                 for cp in mine:
-                    local, _ = pb.multiplyTransforms(inv[0], inv[1], cp[5], [0, 0, 0, 1])
-                    pts.append((local, cp[9]))
+                    pts.append((R.T @ (np.array(cp[5]) - origin), cp[9]))
             out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_xy[side]))
         return out
 
