@@ -1,0 +1,384 @@
+"""The get-up engine: one sensor frame in, one joint request and a status out, every 10 ms.
+
+States:
+
+    starting --> standing --(tilt > 45 deg)--> falling --(at rest)--> getting_up
+    getting_up --(motion done, upright)--> settling --(1 s)--> standing
+    getting_up --(abort bounds crossed)--> aborting --(2 s)--> getting_up (next attempt) | help
+    help: soft and safe; leaves only when the robot is upright again (someone stood it up)
+
+While getting up, a `Player` runs one motion: linear interpolation per frame from the pose at
+keyframe start to its targets (exactly on target at the keyframe's end), optional blocks decided
+once before they run, waits after keyframes (until a condition holds, a maximum time passes,
+or the distance to the condition has grown in more than `cancel` frames), and the keyframe's
+abort bounds interpolated from the previous keyframe's. `next` chains motions (back ->
+from_split) within one attempt.
+
+The engine never sees ground truth, never does I/O, and every request it returns lies inside
+the joint limits. A frame with NaN or out-of-range values is rejected: the engine holds its last
+request and counts the error.
+"""
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import conditions as C
+from . import selection
+from .abort import AbortConfig, crossing, interpolate, safe_fall_request
+from .joints import INDEX, N_MOTORS
+from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
+from .kinematics import ArmGeometry
+from .limits import JointLimits
+from .messages import FRAME_SECONDS, JointRequest, SensorFrame
+
+DEG = math.degrees
+HISTORY = 12  # frames of requests kept for joint errors
+
+
+@dataclass(frozen=True)
+class EngineConfig:
+    abort: AbortConfig = field(default_factory=AbortConfig)
+    fall_tilt_deg: float = 45.0  # standing or settling robot beyond this: it is falling
+    rest_rate_deg_s: float = 20.0  # a fallen robot is at rest when the gyro stays below this ...
+    rest_frames: int = 20  # ... for this many frames
+    fall_timeout_s: float = 3.0  # decide anyway after this long in 'falling'
+    settle_s: float = 1.0  # hold the stand pose this long after a get-up before 'standing'
+    help_stiffness: float = 0.1
+    stand_motion: str = "stand"
+
+
+@dataclass
+class Status:
+    """What the controller is doing; published for monitors (never used to judge success)."""
+
+    state: str = "starting"
+    motion: str | None = None
+    keyframe: int | None = None
+    keyframe_name: str | None = None
+    waiting_for: str | None = None
+    attempt: int = 0
+    last_abort: str | None = None
+    situation: str | None = None
+    frame_errors: int = 0
+
+    def to_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+def _describe(c: C.Condition) -> str:
+    if isinstance(c, C.All):
+        return " and ".join(_describe(x) for x in c.items)
+    if isinstance(c, C.Any_):
+        return " or ".join(_describe(x) for x in c.items)
+    name = c.var + (f"[{c.joint}]" if c.joint else "")
+    parts = []
+    if c.lo != -math.inf:
+        parts.append(f">= {c.lo:g}")
+    if c.hi != math.inf:
+        parts.append(f"<= {c.hi:g}")
+    return ("not " if c.negate else "") + name + " " + " and ".join(parts)
+
+
+class Player:
+    """Plays one motion frame by frame."""
+
+    def __init__(self, motion: Motion, start: np.ndarray, prev_bounds: Bounds | None = None) -> None:
+        self.motion = motion
+        self.stack: list[list] = [[motion.items, 0]]
+        self.request = start.copy()
+        self.stiffness = motion.stiffness.copy()
+        self.bounds_prev = prev_bounds or motion.abort
+        self.bounds_end = self.bounds_prev
+        self.kf: Keyframe | None = None
+        self.f = 0
+        self.n = 1
+        self.start = start.copy()
+        self.target = start.copy()
+        self.waiting = False
+        self.wait_t = 0.0
+        self.wait_grew = 0
+        self.wait_last: float | None = None
+        self.done = False
+        self.ended_wait: str | None = None  # how the last wait ended: held, max, cancelled
+        self._last_kf: Keyframe | None = None
+
+    # -- sequencing
+    def _advance(self, obs: C.Observation) -> bool:
+        while self.stack:
+            top = self.stack[-1]
+            items, i = top
+            if i >= len(items):
+                self.stack.pop()
+                continue
+            top[1] = i + 1
+            it = items[i]
+            if isinstance(it, Block):
+                for br in it.branches:
+                    if br.condition is None or C.holds(br.condition, obs):
+                        self.stack.append([br.items, 0])
+                        break
+                continue
+            self._start(it)
+            return True
+        return False
+
+    def _start(self, kf: Keyframe) -> None:
+        self.kf = kf
+        self.f = 0
+        self.n = kf.frames
+        self.start = self.request.copy()
+        self.target = np.where(np.isnan(kf.targets), self.start, kf.targets)
+        self.stiffness = np.where(np.isnan(kf.stiffness), self.stiffness, kf.stiffness)
+        self.bounds_end = kf.abort or self.bounds_prev
+        self.waiting = False
+
+    def _finish(self) -> None:
+        """The keyframe (and its wait) is over: its end bounds become the next one's start bounds."""
+        self.bounds_prev = self.bounds_end
+        self._last_kf = self.kf
+        self.kf = None
+        self.waiting = False
+
+    def _wait_over(self, obs: C.Observation) -> bool:
+        w = self.kf.wait
+        obs.time_waited = self.wait_t
+        if C.holds(w.until, obs):
+            self.ended_wait = "held"
+            return True
+        if self.wait_t >= w.max_s - 1e-9:
+            self.ended_wait = "max"
+            return True
+        d = C.distance(w.until, obs)
+        if self.wait_last is not None and d > self.wait_last + 1e-9:
+            self.wait_grew += 1
+        self.wait_last = d
+        if w.cancel_after is not None and self.wait_grew > w.cancel_after:
+            self.ended_wait = "cancelled"
+            return True
+        return False
+
+    # -- per frame
+    def step(self, obs: C.Observation) -> None:
+        for _ in range(1000):  # blocks and satisfied waits resolve within one frame
+            if self.kf is None and not self._advance(obs):
+                self.done = True
+                return
+            if self.waiting:
+                if self._wait_over(obs):
+                    self._finish()
+                    continue
+                self.wait_t += FRAME_SECONDS
+                return
+            self.f += 1
+            a = self.f / self.n
+            self.request = self.start + (self.target - self.start) * a if self.f < self.n else self.target.copy()
+            if self.f >= self.n:
+                if self.kf.wait is not None:
+                    self.waiting, self.wait_t, self.wait_grew, self.wait_last = True, 0.0, 0, None
+                else:
+                    self._finish()
+            return
+
+    def bounds(self) -> Bounds:
+        if self.kf is None:
+            return self.bounds_prev
+        return interpolate(self.bounds_prev, self.bounds_end, 1.0 if self.waiting else self.f / self.n)
+
+    def stiffness_now(self) -> np.ndarray:
+        s = self.stiffness.copy()
+        if self.kf is not None:
+            s[self.kf.off] = 0.0
+        return s
+
+    def current(self) -> Keyframe | None:
+        return self.kf if self.kf is not None else self._last_kf
+
+    def waiting_for(self) -> str | None:
+        if self.kf is not None and self.waiting:
+            return f"{_describe(self.kf.wait.until)} ({self.wait_t:.2f} s)"
+        return None
+
+
+class GetUpEngine:
+    """The controller's pure core. `step(frame)` -> (JointRequest, Status)."""
+
+    def __init__(self, motions: dict[str, Motion], limits: JointLimits, config: EngineConfig = EngineConfig(),
+                 geometry: ArmGeometry = ArmGeometry()) -> None:
+        if config.stand_motion not in motions:
+            raise ValueError(f"motion set has no {config.stand_motion!r} motion")
+        self.motions = motions
+        self.limits = limits
+        self.cfg = config
+        self.geometry = geometry
+        self.status = Status()
+        self.history: deque[np.ndarray] = deque(maxlen=HISTORY)
+        self.last: JointRequest | None = None
+        self.player: Player | None = None
+        self.state_t = 0.0
+        self.rest_count = 0
+        self.failed: list[str] = []
+        self.log_motions: list[tuple[float, str]] = []  # (time, motion) as started
+        self.log_aborts: list[dict] = []
+        self.time = 0.0
+        stand = motions[config.stand_motion].keyframes()[-1]
+        self.stand_pose = np.where(np.isnan(stand.targets), 0.0, stand.targets)
+        self.stand_stiffness = motions[config.stand_motion].stiffness.copy()
+        self.limit_violations = 0
+
+    # ------------------------------------------------------------------ helpers
+    def _obs(self, frame: SensorFrame) -> C.Observation:
+        errors = {}
+        q = np.degrees(frame.q)
+        for k in range(0, HISTORY):
+            idx = -max(k, 1)
+            if len(self.history) >= max(k, 1):
+                errors[k] = np.degrees(self.history[idx]) - q
+        return C.Observation(torso_pitch=DEG(frame.torso_pitch), torso_roll=DEG(frame.torso_roll),
+                             pitch_rate=DEG(float(frame.gyro[1])), roll_rate=DEG(float(frame.gyro[0])),
+                             errors=errors, sitting=selection.is_sitting(frame), attempt=max(1, self.status.attempt))
+
+    def _enter(self, state: str) -> None:
+        self.status.state = state
+        self.state_t = 0.0
+        self.rest_count = 0
+
+    def _start_motion(self, name: str, mirror: bool, start: np.ndarray, bounds: Bounds | None = None) -> None:
+        m = self.motions[name]
+        if m.mirror == "alternate" and self.status.attempt % 2 == 0:
+            mirror = not mirror
+        if mirror:
+            m = mirrored(m)
+        self.player = Player(m, start, bounds)
+        self.status.motion = name + (" (mirrored)" if mirror else "")
+        self.log_motions.append((self.time, self.status.motion))
+
+    def _decide(self, frame: SensorFrame) -> None:
+        choice = selection.choose(frame, self.status.attempt, self.failed, set(self.motions), self.geometry)
+        self.status.situation = choice.situation
+        start = self.last.angles if self.last is not None else frame.q
+        self._enter("getting_up")
+        self._start_motion(choice.motion, choice.mirrored, self.limits.clip(start))
+
+    @staticmethod
+    def check_frame(frame: SensorFrame) -> str | None:
+        """Why a frame is unusable, or None. Values a real NAO cannot report count as errors."""
+        vecs = {"q": frame.q, "gyro": frame.gyro, "accel": frame.accel, "fsr_left": frame.fsr_left,
+                "fsr_right": frame.fsr_right}
+        for name, v in vecs.items():
+            if not np.all(np.isfinite(v)):
+                return f"{name} is not finite"
+        if not (math.isfinite(frame.torso_pitch) and math.isfinite(frame.torso_roll)):
+            return "torso angles are not finite"
+        if abs(frame.torso_pitch) > math.pi + 1e-6 or abs(frame.torso_roll) > math.pi / 2 + 1e-6:
+            return "torso angles out of range"
+        if np.any(np.abs(frame.q) > 2.2):
+            return "joint angle out of range"
+        if np.any(np.abs(frame.gyro) > 40.0) or np.any(np.abs(frame.accel) > 60.0):
+            return "IMU value out of range"
+        if np.any(frame.fsr_left < -1) or np.any(frame.fsr_right < -1) or np.any(frame.fsr_left > 100) or np.any(frame.fsr_right > 100):
+            return "FSR value out of range"
+        return None
+
+    # ------------------------------------------------------------------ the frame
+    def step(self, frame: SensorFrame) -> tuple[JointRequest, Status]:
+        problem = self.check_frame(frame)
+        if problem is not None:
+            self.status.frame_errors += 1
+            if self.last is None:  # nothing safe to hold yet: stay soft where we are told nothing
+                self.last = JointRequest(self.limits.clip(np.zeros(N_MOTORS)), np.zeros(N_MOTORS))
+            return self.last, self.status
+        self.time = frame.time
+        self.state_t += FRAME_SECONDS
+        angles, stiffness = self._state_machine(frame)
+        angles = self.limits.clip(np.nan_to_num(angles))
+        stiffness = np.clip(np.nan_to_num(stiffness), 0.0, 1.0)
+        self.limit_violations += self.limits.violations(angles)
+        req = JointRequest(angles, stiffness)
+        self.last = req
+        self.history.append(angles.copy())
+        return req, self.status
+
+    def _state_machine(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
+        st = self.status
+        pitch, roll = frame.torso_pitch, frame.torso_roll
+        tilted = max(abs(pitch), abs(roll)) > math.radians(self.cfg.fall_tilt_deg)
+        if st.state == "starting":
+            st.attempt = 0
+            if selection.is_upright(frame):
+                st.attempt = 1
+                self._decide(frame)  # 'stand' from wherever the joints are
+            else:
+                self._enter("falling")
+        if st.state in ("standing", "settling") and tilted:
+            self._enter("falling")
+            st.attempt = 0
+            self.failed = []
+            self.player = None
+        if st.state == "standing":
+            return self.stand_pose, self.stand_stiffness
+        if st.state == "settling":
+            if self.state_t >= self.cfg.settle_s:
+                self._enter("standing")
+            return self.player.request, self.player.stiffness_now()
+        if st.state == "falling":
+            at_rest = np.linalg.norm(frame.gyro) < math.radians(self.cfg.rest_rate_deg_s)
+            self.rest_count = self.rest_count + 1 if at_rest else 0
+            if self.rest_count >= self.cfg.rest_frames or self.state_t >= self.cfg.fall_timeout_s:
+                st.attempt = max(1, st.attempt)
+                self._decide(frame)
+            else:
+                return safe_fall_request(frame.q, pitch, self.cfg.abort)
+        if st.state == "aborting":
+            if self.state_t >= self.cfg.abort.wait_s:
+                st.attempt += 1
+                if st.attempt > self.cfg.abort.max_attempts:
+                    self._enter("help")
+                else:
+                    self.last = None  # start the new attempt from where the joints are
+                    self._decide(frame)
+            if st.state == "aborting":
+                return safe_fall_request(frame.q, pitch, self.cfg.abort)
+        if st.state == "help":
+            if selection.is_upright(frame):
+                st.attempt = 1
+                self._decide(frame)
+            else:
+                return frame.q.copy(), np.full(N_MOTORS, self.cfg.help_stiffness)
+        if st.state == "getting_up":
+            return self._getting_up(frame)
+        raise AssertionError(f"unhandled state {st.state}")  # pragma: no cover
+
+    def _getting_up(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
+        st = self.status
+        obs = self._obs(frame)
+        p = self.player
+        p.step(obs)
+        if p.done:
+            m = p.motion
+            if m.next is not None:
+                self._start_motion(m.next, m.mirrored, p.request, p.bounds_prev)
+                return self._getting_up(frame)
+            if selection.is_upright(frame) or abs(frame.torso_pitch) < math.radians(30):
+                self._enter("settling")
+                st.waiting_for = None
+                return p.request, p.stiffness_now()
+            self._decide(frame)  # e.g. rolled off the side: now supine
+            return self._getting_up(frame)
+        reason = crossing(p.bounds(), frame.torso_pitch, frame.torso_roll)
+        kf = p.current()
+        st.keyframe = kf.index if kf else None
+        st.keyframe_name = kf.name if kf else None
+        st.waiting_for = p.waiting_for()
+        if reason is not None:
+            st.last_abort = f"{p.motion.name}/{kf.name if kf else '-'}: {reason}"
+            self.log_aborts.append({"time": round(self.time, 3), "motion": p.motion.name,
+                                    "keyframe": kf.index if kf else None, "keyframe_name": kf.name if kf else None,
+                                    "reason": reason})
+            self.failed.append(p.motion.name)
+            self._enter("aborting")
+            return safe_fall_request(frame.q, frame.torso_pitch, self.cfg.abort)
+        return p.request, p.stiffness_now()

@@ -1,0 +1,207 @@
+name: back
+source: B-Human coderelease2019 getUpEngine.cfg mofs.recoverFast + mofs.back
+next: from_split
+stiffness: {head: 0.2, left_arm: 0.6, right_arm: 0.6, left_leg: 0.9, right_leg: 0.9}
+keyframes:
+- name: recover
+  duration: 0.4
+  head: [0.0, 0.0]
+  left_arm: [90.0, 76.0, 0.0, -2.0, -90.0, 0.0]
+  right_arm: [90.0, -76.0, 0.0, 2.0, 90.0, 0.0]
+  left_leg: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  right_leg: [null, 0.0, 0.0, 0.0, 0.0, 0.0]
+  abort:
+    pitch: [-180.0, 180.0]
+    roll: [-90.0, 90.0]
+- name: ErrorPhase_0
+  duration: 0.3
+  head: [0.0, 29.5]
+  left_arm: [119.02, 38.41, 2.11, -78.4, -90.0, 0.0]
+  right_arm: [119.5, -50.19, -7.3, 88.5, 90.0, 0.0]
+  left_leg: [-0.69, 3.48, 20.61, 88.48, 7.18, 4.54]
+  right_leg: [null, -0.33, 23.13, 86.84, 4.99, -0.18]
+  abort:
+    pitch: [-180.0, 10.0]
+    roll: [-90.0, 90.0]
+- name: ErrorPhase_1
+  duration: 0.2
+  head: [0.0, 29.5]
+  left_arm: [118.94, 8.08, 2.72, -71.98, -90.0, 0.0]
+  right_arm: [119.5, -9.06, -5.01, 72.86, 90.0, 0.0]
+  left_leg: [-0.6, 3.48, 18.23, 89.45, 7.97, 4.62]
+  right_leg: [null, -0.33, 20.84, 87.46, 5.78, -0.1]
+  abort:
+    pitch: [-180.0, 10.0]
+    roll: [-90.0, 90.0]
+- if:
+    all:
+    - {var: arm_error_left, min: 20.0}
+    - {var: arm_error_right, min: 20.0}
+  then:
+  - name: ErrorPhase_2
+    duration: 0.2
+    head: [0.0, 29.5]
+    left_arm: [65.0, 50.0, 2.72, -71.98, null, null]
+    right_arm: [65.0, -50.0, -2.72, 71.98, null, null]
+    left_leg: [null, null, null, null, null, null]
+    right_leg: [null, null, null, null, null, null]
+    abort:
+      pitch: [-180.0, 10.0]
+      roll: [-90.0, 90.0]
+  - name: ErrorPhase_3
+    duration: 0.5
+    head: [0.0, 29.5]
+    left_arm: [118.0, 50.0, null, null, null, null]
+    right_arm: [118.0, -50.0, null, null, null, null]
+    left_leg: [null, null, null, null, null, null]
+    right_leg: [null, null, null, null, null, null]
+    abort:
+      pitch: [-180.0, 10.0]
+      roll: [-90.0, 90.0]
+  elif:
+  - if: {var: arm_error_left, min: 20.0}
+    then:
+    - name: ErrorPhase_4
+      duration: 0.2
+      head: [0.0, 29.5]
+      left_arm: [65.0, 50.0, 2.72, -71.98, null, null]
+      right_arm: [null, null, null, null, null, null]
+      left_leg: [null, null, null, null, null, null]
+      right_leg: [null, null, null, null, null, null]
+      abort:
+        pitch: [-180.0, 10.0]
+        roll: [-90.0, 90.0]
+    - name: ErrorPhase_5
+      duration: 0.5
+      head: [1.23, 29.5]
+      left_arm: [118.0, 50.0, null, null, null, null]
+      right_arm: [null, null, null, null, null, null]
+      left_leg: [null, null, null, null, null, null]
+      right_leg: [null, null, null, null, null, null]
+      abort:
+        pitch: [-180.0, 10.0]
+        roll: [-90.0, 90.0]
+  - if: {var: arm_error_right, min: 20.0}
+    then:
+    - name: ErrorPhase_6
+      duration: 0.2
+      head: [0.0, 29.5]
+      left_arm: [null, null, null, null, null, null]
+      right_arm: [65.0, -50.0, -2.72, 71.98, null, null]
+      left_leg: [null, null, null, null, null, null]
+      right_leg: [null, null, null, null, null, null]
+      abort:
+        pitch: [-180.0, 10.0]
+        roll: [-90.0, 90.0]
+    - name: ErrorPhase_7
+      duration: 0.5
+      head: [0.0, 29.5]
+      left_arm: [null, null, null, null, null, null]
+      right_arm: [118.0, -50.0, null, null, null, null]
+      left_leg: [null, null, null, null, null, null]
+      right_leg: [null, null, null, null, null, null]
+      abort:
+        pitch: [-180.0, 10.0]
+        roll: [-90.0, 90.0]
+- if: {var: arm_error_right, min: 20.0}
+  then:
+  - name: ErrorPhase_8
+    duration: 0.3
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [null, null, null, null, null, null]
+    left_leg: [0.0, 20.0, 15.0, 25.0, 50.0, 0.0]
+    right_leg: [null, 0.0, 25.0, 35.0, 50.0, 0.0]
+    'off': [RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll, RWristYaw, RHand]
+    abort:
+      pitch: [-180.0, 10.0]
+      roll: [-90.0, 90.0]
+  - name: ArmPushing_9
+    duration: 0.3
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [null, null, null, null, null, null]
+    left_leg: [0.0, 15.0, -65.0, 57.0, 52.86, 0.0]
+    right_leg: [null, 0.0, -65.0, 57.0, 53.4, 0.0]
+    'off': [RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll, RWristYaw, RHand]
+    abort:
+      pitch: [-95.0, 10.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, min: -70.0}
+      max: 1.0
+      cancel: 8
+  elif:
+  - if: {var: arm_error_left, min: 20.0}
+    then:
+    - name: ErrorPhase_10
+      duration: 0.3
+      head: [0.0, 29.5]
+      left_arm: [null, null, null, null, null, null]
+      right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+      left_leg: [0.0, 0.0, 25.0, 35.0, 50.0, 0.0]
+      right_leg: [null, -15.0, 15.0, 25.0, 50.0, 0.0]
+      'off': [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll, LWristYaw, LHand]
+      abort:
+        pitch: [-180.0, 10.0]
+        roll: [-90.0, 90.0]
+    - name: ArmPushing_11
+      duration: 0.3
+      head: [0.0, 29.5]
+      left_arm: [null, null, null, null, null, null]
+      right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+      left_leg: [0.0, 0.0, -65.0, 57.0, 52.86, 0.0]
+      right_leg: [null, -15.0, -65.0, 57.0, 53.4, 0.0]
+      'off': [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll, LWristYaw, LHand]
+      abort:
+        pitch: [-95.0, 10.0]
+        roll: [-90.0, 90.0]
+      wait:
+        until: {var: torso_pitch, min: -70.0}
+        max: 1.0
+        cancel: 8
+  else:
+  - name: ErrorPhase_12
+    duration: 0.3
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+    left_leg: [0.0, 0.0, 25.0, 35.0, 50.0, 0.0]
+    right_leg: [null, 0.0, 25.0, 35.0, 50.0, 0.0]
+    abort:
+      pitch: [-180.0, 10.0]
+      roll: [-90.0, 90.0]
+  - name: ArmPushing_13
+    duration: 0.3
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+    left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
+    right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
+    abort:
+      pitch: [-95.0, 10.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, min: -70.0}
+      max: 1.0
+      cancel: null
+- name: BackSitUp_14
+  duration: 0.3
+  head: [0.0, 29.5]
+  left_arm: [115.0, 0.0, 20.0, -20.0, -30.0, 0.0]
+  right_arm: [115.0, 0.0, -20.0, 20.0, 30.0, 0.0]
+  left_leg: [-60.0, 30.0, -88.0, 87.0, 44.0, 4.0]
+  right_leg: [null, -24.0, -88.0, 104.0, 33.0, 1.0]
+  abort:
+    pitch: [-80.0, 50.0]
+    roll: [-90.0, 90.0]
+- name: Splitt_15
+  duration: 0.25
+  head: [0.0, 29.5]
+  left_arm: [119.5, 7.8, -71.1, -31.4, -90.0, 0.0]
+  right_arm: [119.5, -0.4, 87.5, 22.2, 90.0, 0.0]
+  left_leg: [-65.62, 18.6, -88.0, 75.5, 51.6, -4.8]
+  right_leg: [null, -10.7, -88.0, 73.0, 52.2, 7.6]
+  abort:
+    pitch: [-40.0, 40.0]
+    roll: [-70.0, 70.0]

@@ -1,0 +1,170 @@
+name: from_split
+source: B-Human coderelease2019 getUpEngine.cfg mofs.fromSplit
+stiffness: {head: 0.3, left_arm: 0.4, right_arm: 0.4, left_leg: 1.0, right_leg: 1.0}
+keyframes:
+- name: HalfSplitt_0
+  duration: 0.4
+  head: [0.0, 29.5]
+  left_arm: [115.8, -7.6, -84.6, -15.9, -90.0, 0.0]
+  right_arm: [119.5, -39.7, 99.4, 8.2, 90.0, 0.0]
+  left_leg: [-65.5, 11.6, -35.0, 121.04, -30.1, -10.0]
+  right_leg: [null, -30.0, -88.0, 48.7, 52.8, 0.0]
+  abort:
+    pitch: [-30.0, 50.0]
+    roll: [-70.0, 70.0]
+  balance:
+    phase: HalfSplitt
+    com_goal_mm: [-20.0, 3.5]
+    pitch_joints: {LAnklePitch: 1.0}
+    roll_joints: {}
+- name: HalfSplitt_1
+  duration: 0.017
+  head: [0.0, 29.5]
+  left_arm: [115.8, -7.6, -84.6, -15.9, -90.0, 0.0]
+  right_arm: [119.5, -39.7, 99.4, 8.2, 90.0, 0.0]
+  left_leg: [-65.5, 11.6, -35.0, 121.04, -30.1, -10.0]
+  right_leg: [null, -30.0, -88.0, 54.7, 52.8, 0.0]
+  abort:
+    pitch: [-30.0, 50.0]
+    roll: [-70.0, 70.0]
+  balance:
+    phase: HalfSplitt
+    com_goal_mm: [-20.0, 3.5]
+    pitch_joints: {LAnklePitch: 1.0}
+    roll_joints: {}
+- name: Splitt_2
+  duration: 0.3
+  head: [0.0, 0.0]
+  left_arm: [90.0, 30.0, -50.0, -2.0, -90.0, 0.0]
+  right_arm: [90.0, -30.0, 50.0, 2.0, 90.0, 0.0]
+  left_leg: [-40.0, 6.5, -60.0, 121.04, -33.0, -14.0]
+  right_leg: [null, -30.0, -87.0, 121.47, -17.0, 22.0]
+  abort:
+    pitch: [-40.0, 40.0]
+    roll: [-70.0, 70.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 0.0
+    max: 15.0
+    targets: {LHipPitch: 0.53, LAnkleRoll: 0.53, RAnklePitch: 0.467, RAnkleRoll: -0.53}
+  - joint: RKneePitch
+    min: 35.0
+    max: 36.0
+    targets: {RAnklePitch: 0.5}
+  balance:
+    phase: Splitt
+    com_goal_mm: [-10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: -0.5}
+    roll_joints: {}
+- name: Splitt_3
+  duration: 0.1
+  head: [0.0, 0.0]
+  left_arm: [90.0, 30.0, -50.0, -2.0, -90.0, 0.0]
+  right_arm: [90.0, -30.0, 50.0, 2.0, 90.0, 0.0]
+  left_leg: [-40.0, 6.5, -60.0, 121.04, -33.0, -10.0]
+  right_leg: [null, -15.0, -87.0, 121.47, -17.0, 10.0]
+  abort:
+    pitch: [-40.0, 40.0]
+    roll: [-70.0, 70.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 0.0
+    max: 15.0
+    targets: {LHipPitch: 0.53, LAnkleRoll: 0.53, RAnklePitch: 0.467, RAnkleRoll: -0.53}
+  balance:
+    phase: Splitt
+    com_goal_mm: [-10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0}
+    roll_joints: {}
+- name: Splitt_4
+  duration: 0.3
+  head: [0.0, 0.0]
+  left_arm: [90.0, 30.0, -50.0, -2.0, -90.0, 0.0]
+  right_arm: [90.0, -30.0, 50.0, 2.0, 90.0, 0.0]
+  left_leg: [-40.0, 0.0, -60.0, 121.04, -41.0, 0.0]
+  right_leg: [null, 0.0, -60.0, 121.47, -41.0, 0.0]
+  abort:
+    pitch: [-40.0, 40.0]
+    roll: [-70.0, 70.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 0.0
+    max: 15.0
+    targets: {LHipRoll: -0.333, LHipPitch: 0.533, LAnklePitch: 0.4, LAnkleRoll: 0.4, RHipRoll: 0.333, RAnklePitch: 0.67, RAnkleRoll: -0.6}
+  - joint: RHipPitch
+    min: 4.0
+    max: 8.0
+    targets: {RAnklePitch: 0.52}
+  balance:
+    phase: Splitt
+    com_goal_mm: [0.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0}
+    roll_joints: {}
+- name: ReduceVel_5
+  duration: 0.3
+  head: [0.0, 0.0]
+  left_arm: [90.0, 15.0, -30.0, -2.5, -90.0, 0.0]
+  right_arm: [90.0, -15.0, 30.0, 2.5, 90.0, 0.0]
+  left_leg: [0.0, -5.0, -53.0, 121.04, -67.8, 0.0]
+  right_leg: [null, 5.0, -53.0, 121.47, -67.8, 0.0]
+  abort:
+    pitch: [-60.0, 45.0]
+    roll: [-50.0, 50.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 0.0
+    max: 25.0
+    targets: {LHipPitch: 0.867, RHipPitch: 0.867}
+  - joint: RHipPitch
+    min: 5.0
+    max: 8.0
+    targets: {RAnklePitch: 0.4}
+  balance:
+    phase: ReduceVel
+    com_goal_mm: [10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
+    roll_joints: {}
+- name: Sit_6
+  duration: 0.2
+  head: [0.0, 0.0]
+  left_arm: [90.0, 7.0, -20.0, -2.5, -90.0, 0.0]
+  right_arm: [90.0, -7.0, 20.0, 2.5, 90.0, 0.0]
+  left_leg: [0.0, -5.0, -53.0, 121.0, -67.8, 0.0]
+  right_leg: [null, 5.0, -53.0, 121.0, -67.8, 0.0]
+  abort:
+    pitch: [-35.0, 45.0]
+    roll: [-30.0, 30.0]
+  wait:
+    until: {var: pitch_rate, min: -16.67, max: 16.67}
+    max: 1.0
+    cancel: 8
+  compensation:
+  - joint: LHipYawPitch
+    min: 0.0
+    max: 25.0
+    targets: {LHipPitch: 0.867, RHipPitch: 0.867}
+  balance:
+    phase: Sit
+    com_goal_mm: [10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
+    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+- name: Stand_7
+  duration: 0.5
+  head: [0.0, 0.0]
+  left_arm: [90.0, 7.0, 0.0, -2.5, -90.0, 0.0]
+  right_arm: [90.0, -7.0, 0.0, 2.5, 90.0, 0.0]
+  left_leg: [0.0, 0.0, -21.3, 48.9, -27.6, 0.0]
+  right_leg: [null, 0.0, -21.2, 49.0, -27.6, 0.0]
+  abort:
+    pitch: [-25.0, 30.0]
+    roll: [-25.0, 30.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 15.0
+    max: 30.0
+    targets: {LHipPitch: 0.3, RHipPitch: 0.3}
+  balance:
+    phase: Stand
+    com_goal_mm: [10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
+    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
