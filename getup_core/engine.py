@@ -309,8 +309,9 @@ class GetUpEngine:
         if st.state == "starting":
             st.attempt = 0
             if selection.is_upright(frame):
-                st.attempt = 1
-                self._decide(frame)  # 'stand' from wherever the joints are
+                # already up: ease into the stand pose (the stand motion), no get-up attempt
+                self.player = Player(self.motions[self.cfg.stand_motion], self.limits.clip(frame.q))
+                self._enter("standing")
             else:
                 self._enter("falling")
         if st.state in ("standing", "settling") and tilted:
@@ -319,6 +320,10 @@ class GetUpEngine:
             self.failed = []
             self.player = None
         if st.state == "standing":
+            if self.player is not None and not self.player.done:
+                self.player.step(self._obs(frame))
+                if not self.player.done:
+                    return self.player.request, self.player.stiffness_now()
             return self.stand_pose, self.stand_stiffness
         if st.state == "settling":
             if self.state_t >= self.cfg.settle_s:

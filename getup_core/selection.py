@@ -6,7 +6,7 @@
 |---|---|---|
 | upright | abs(pitch), abs(roll) < 20 deg, knees < 70 deg, weight on the feet | stand |
 | sitting | abs(pitch), abs(roll) < 35 deg, knees > 90 deg, weight on the feet | sit_to_stand |
-| split | abs(pitch) < 50, abs(roll) < 35 deg, hip yaw-pitch < -40 deg (legs spread) | from_split |
+| split | abs(pitch) < 50, abs(roll) < 35 deg, hip yaw-pitch < -40 deg (legs spread) | split_entry (sit-up momentum), then from_split |
 | side | abs(roll) > 50 deg | side_roll (mirrored when lying on the left side) |
 | prone_on_arm | pitch > 45 deg and a hand under the chest (abs(y) < 7 cm in the torso frame) | lying_on_arm (mirrored for the right arm), then front_fast |
 | supine_arm_stretched | pitch < -45 deg and a shoulder pitch < -30 deg (arm above the head) | arm_stretched (mirrored for the right arm), then back |
@@ -78,7 +78,7 @@ def classify(frame: SensorFrame, geometry: ArmGeometry = ArmGeometry()) -> tuple
     return ("prone", False) if p >= 0 else ("supine", False)
 
 
-MOTION_FOR = {"upright": "stand", "sitting": "sit_to_stand", "split": "from_split", "side": "side_roll",
+MOTION_FOR = {"upright": "stand", "sitting": "sit_to_stand", "split": "split_entry", "side": "side_roll",
               "prone_on_arm": "lying_on_arm", "supine_arm_stretched": "arm_stretched",
               "prone": "front_fast", "supine": "back"}
 

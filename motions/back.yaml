@@ -4,7 +4,7 @@ next: from_split
 stiffness: {head: 0.2, left_arm: 0.6, right_arm: 0.6, left_leg: 0.9, right_leg: 0.9}
 keyframes:
 - name: recover
-  duration: 0.4
+  duration: 0.2
   head: [0.0, 0.0]
   left_arm: [90.0, 76.0, 0.0, -2.0, -90.0, 0.0]
   right_arm: [90.0, -76.0, 0.0, 2.0, 90.0, 0.0]

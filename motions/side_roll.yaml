@@ -1,14 +1,25 @@
 name: side_roll
-source: B-Human coderelease2019 mofs.recoverFromSideBack
-stiffness: {head: 0.0, left_arm: 0.3, right_arm: 0.2, left_leg: 0.3, right_leg: 0.3}
+description: >-
+  Lying on the right side (mirrored for the left side): the upper arm reaches behind the back,
+  the upper leg swings back and the lower arm goes over the head, so the robot rolls onto its
+  back; the engine then chooses the back get-up.
+source: >-
+  Written for this project after B-Human coderelease2019 mofs.recoverFromSideBack (arms out,
+  upper hip pitch back), which rolled the simulated NAO off its side only every few tries.
+mirror: none
+stiffness: {head: 0.4, left_arm: 0.8, right_arm: 0.8, left_leg: 0.8, right_leg: 0.8}
 keyframes:
-- name: ErrorPhase_0
-  duration: 1.0
+- name: reach_back
+  duration: 0.35
+  head: [0.0, -30.0]
+  left_arm: [119.0, 40.0, 0.0, -5.0, -90.0, 0.0]
+  right_arm: [-90.0, -20.0, 0.0, 5.0, 90.0, 0.0]
+  left_leg: [0.0, 10.0, 27.0, 0.0, 0.0, 0.0]
+  right_leg: [null, 0.0, -20.0, 20.0, 0.0, 0.0]
+- name: roll
+  duration: 0.4
   head: [0.0, 0.0]
-  left_arm: [90.0, 76.0, 0.0, -2.0, -90.0, 0.0]
-  right_arm: [90.0, -76.0, -0.0, 2.0, 90.0, 0.0]
-  left_leg: [0.0, -0.0, 27.73, 0.0, 0.0, -0.0]
+  left_arm: [119.0, 10.0, 0.0, -5.0, -90.0, 0.0]
+  right_arm: [90.0, -20.0, 0.0, 5.0, 90.0, 0.0]
+  left_leg: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
   right_leg: [null, 0.0, 0.0, 0.0, 0.0, 0.0]
-  abort:
-    pitch: [-180.0, 180.0]
-    roll: [-90.0, 90.0]

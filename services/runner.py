@@ -94,8 +94,10 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
         for k in range(frames):
             req, status = engine.step(frame)
             violations += limits.violations(req.angles)
-            if t_first is None and status.state == "getting_up":
+            if t_first is None and status.state == "getting_up" and t_rest is not None:
                 t_first = frame.time
+            if t_first is None and sc.name == "standing" and k == 0:
+                t_first = frame.time  # nothing to get up from: the trial starts standing
             frame = sim.step(req)
             gt = sim.ground_truth()
             if t_rest is None and sim.time > 0.35:

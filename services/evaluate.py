@@ -1,0 +1,74 @@
+"""Campaigns: many seeded trials in parallel, with a progress bar and a summary.
+
+`evaluate(spec, trials, workers)` runs seeds spec.seed, spec.seed+1, ... and aggregates:
+success rate with a Wilson 95 % interval, success within 2 attempts, time_to_stand (mean, p50,
+p95 over successful trials), time_to_start (p50, p99, max) and failure classes.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import multiprocessing as mp
+from collections import Counter
+
+import numpy as np
+
+from .runner import run_trial
+from .sim.factory import TrialSpec
+
+
+def wilson(successes: int, n: int, z: float = 1.96) -> list[float]:
+    """Wilson score interval for a binomial proportion."""
+    if n == 0:
+        return [0.0, 1.0]
+    p = successes / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    return [round(max(0.0, centre - half), 4), round(min(1.0, centre + half), 4)]
+
+
+def _one(args):
+    spec, ablate = args
+    return run_trial(spec, ablate=ablate)
+
+
+def _pct(xs, ps):
+    if not xs:
+        return {f"p{p}": None for p in ps}
+    return {f"p{p}": round(float(np.percentile(xs, p)), 3) for p in ps}
+
+
+def summarize(results: list[dict]) -> dict:
+    n = len(results)
+    ok = [r for r in results if r["success"]]
+    stand = [r["time_to_stand_s"] for r in ok]
+    start = [r["time_to_start_s"] for r in results if r["time_to_start_s"] is not None]
+    out = {
+        "trials": n, "successes": len(ok), "success_rate": round(len(ok) / n, 4) if n else 0.0,
+        "ci95": wilson(len(ok), n),
+        "success_within_2_attempts": sum(1 for r in ok if r["attempts"] <= 2),
+        "time_to_stand_s": {"mean": round(float(np.mean(stand)), 3) if stand else None, **_pct(stand, (50, 95))},
+        "time_to_start_s": {**_pct(start, (50, 99)), "max": round(float(max(start)), 3) if start else None},
+        "failures": dict(Counter(r["failure"] for r in results if not r["success"])),
+        "limit_violations": sum(r["limit_violations"] for r in results),
+    }
+    return out
+
+
+def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True) -> dict:
+    from tqdm import tqdm
+
+    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate) for i in range(trials)]
+    results = []
+    if workers <= 1:
+        it = map(_one, jobs)
+        results = list(tqdm(it, total=trials, desc=spec.scenario, disable=not progress))
+    else:
+        ctx = mp.get_context("spawn")
+        with ctx.Pool(workers) as pool:
+            for r in tqdm(pool.imap(_one, jobs), total=trials, desc=spec.scenario, disable=not progress):
+                results.append(r)
+    results.sort(key=lambda r: r["seed"])
+    return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "ablate": list(ablate),
+            **summarize(results), "results": results}
