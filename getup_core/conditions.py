@@ -8,6 +8,7 @@ not: false}` that holds when min <= value <= max (either bound may be left out).
 |---|---|
 | torso_pitch, torso_roll | fused IMU angles [deg] |
 | pitch_rate, roll_rate | their rate of change [deg/s], from the gyro |
+| joint_angle | measured angle of `joint` [deg] |
 | joint_error | request `frames` frames ago (default 3) minus measured, of `joint` [deg] |
 | abs_joint_error | its absolute value |
 | arm_error_left, arm_error_right | the largest absolute error over the shoulder and elbow joints of that arm [deg] |
@@ -25,7 +26,7 @@ from dataclasses import dataclass, field
 
 from .joints import INDEX
 
-VARIABLES = ("torso_pitch", "torso_roll", "pitch_rate", "roll_rate", "joint_error", "abs_joint_error",
+VARIABLES = ("torso_pitch", "torso_roll", "pitch_rate", "roll_rate", "joint_angle", "joint_error", "abs_joint_error",
              "arm_error_left", "arm_error_right", "sitting", "time_waited", "attempt")
 ARM_JOINTS = {"left": ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll"),
               "right": ("RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll")}
@@ -64,7 +65,7 @@ class Observation:
 
     def __init__(self, torso_pitch: float = 0.0, torso_roll: float = 0.0, pitch_rate: float = 0.0,
                  roll_rate: float = 0.0, errors: dict[int, "object"] | None = None, sitting: bool = False,
-                 time_waited: float = 0.0, attempt: int = 1) -> None:
+                 time_waited: float = 0.0, attempt: int = 1, angles=None) -> None:
         self.torso_pitch = torso_pitch  # all in degrees / deg/s / s
         self.torso_roll = torso_roll
         self.pitch_rate = pitch_rate
@@ -73,6 +74,7 @@ class Observation:
         self.sitting = sitting
         self.time_waited = time_waited
         self.attempt = attempt
+        self.angles = angles  # measured joint angles [deg], MOTORS order
 
     def error(self, joint: str, frames: int) -> float:
         vec = self.errors.get(frames)
@@ -88,6 +90,8 @@ class Observation:
             return float(self.attempt)
         if v == "sitting":
             return 1.0 if self.sitting else 0.0
+        if v == "joint_angle":
+            return 0.0 if self.angles is None else float(self.angles[INDEX[leaf.joint]])
         if v == "joint_error":
             return self.error(leaf.joint, leaf.frames)
         if v == "abs_joint_error":
@@ -140,7 +144,7 @@ def mirror(c: Condition) -> Condition:
 
         sign = MIRROR_SIGN[joint]
         joint = mirror_name(joint)
-        if var == "joint_error" and sign < 0:
+        if var in ("joint_error", "joint_angle") and sign < 0:
             lo, hi = -hi, -lo
     return Leaf(var, lo, hi, c.negate, joint, c.frames)
 
@@ -184,7 +188,7 @@ def parse(d) -> Condition:
     if not isinstance(negate, bool):
         raise ConditionError("condition.not: expected true or false")
     joint = d.get("joint")
-    if var in ("joint_error", "abs_joint_error"):
+    if var in ("joint_angle", "joint_error", "abs_joint_error"):
         if joint not in INDEX:
             raise ConditionError(f"condition.joint: unknown joint {joint!r}")
     elif joint is not None:

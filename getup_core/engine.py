@@ -207,7 +207,7 @@ class GetUpEngine:
     """The controller's pure core. `step(frame)` -> (JointRequest, Status)."""
 
     def __init__(self, motions: dict[str, Motion], limits: JointLimits, config: EngineConfig = EngineConfig(),
-                 geometry: ArmGeometry = ArmGeometry()) -> None:
+                 geometry: ArmGeometry = ArmGeometry(), first_motion: str | None = None) -> None:
         if config.stand_motion not in motions:
             raise ValueError(f"motion set has no {config.stand_motion!r} motion")
         self.motions = motions
@@ -228,6 +228,9 @@ class GetUpEngine:
         self.stand_pose = np.where(np.isnan(stand.targets), 0.0, stand.targets)
         self.stand_stiffness = motions[config.stand_motion].stiffness.copy()
         self.limit_violations = 0
+        if first_motion is not None and first_motion not in motions:
+            raise ValueError(f"unknown motion {first_motion!r}")
+        self.first_motion = first_motion  # testing aid: the first decision plays this motion
 
     # ------------------------------------------------------------------ helpers
     def _obs(self, frame: SensorFrame) -> C.Observation:
@@ -239,7 +242,8 @@ class GetUpEngine:
                 errors[k] = np.degrees(self.history[idx]) - q
         return C.Observation(torso_pitch=DEG(frame.torso_pitch), torso_roll=DEG(frame.torso_roll),
                              pitch_rate=DEG(float(frame.gyro[1])), roll_rate=DEG(float(frame.gyro[0])),
-                             errors=errors, sitting=selection.is_sitting(frame), attempt=max(1, self.status.attempt))
+                             errors=errors, sitting=selection.is_sitting(frame), attempt=max(1, self.status.attempt),
+                             angles=q)
 
     def _enter(self, state: str) -> None:
         self.status.state = state
@@ -258,6 +262,9 @@ class GetUpEngine:
 
     def _decide(self, frame: SensorFrame) -> None:
         choice = selection.choose(frame, self.status.attempt, self.failed, set(self.motions), self.geometry)
+        if self.first_motion is not None:
+            choice = selection.Choice("forced", self.first_motion, False)
+            self.first_motion = None
         self.status.situation = choice.situation
         start = self.last.angles if self.last is not None else frame.q
         self._enter("getting_up")

@@ -102,6 +102,84 @@ def cmd_sim(args) -> int:
     return 0
 
 
+def _ablate(args) -> tuple[str, ...]:
+    from services.runner import ABLATIONS
+
+    out = tuple(a for a in (args.ablate or []) if a)
+    for a in out:
+        if a not in ABLATIONS:
+            raise UsageError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
+    return out
+
+
+def _motions_ok() -> None:
+    from getup_core.keyframes import MotionError
+    from services import motion_loader
+
+    try:
+        motion_loader.load_dir()
+    except MotionError as e:
+        raise UsageError(f"motion set: {e}") from None
+
+
+def cmd_run(args) -> int:
+    """One trial, simulator and controller in lockstep in this process."""
+    from services.plot import plot_trace
+    from services.runner import Trace, run_trial
+
+    spec = _spec(args)
+    ablate = _ablate(args)
+    _motions_ok()
+    trace = Trace() if args.plot else None
+    result = run_trial(spec, ablate=ablate, trace=trace, snapshots=args.snapshots)
+    if args.plot:
+        plot_trace(trace, args.plot, title=f"{spec.scenario} seed {spec.seed} ({spec.profile})"
+                   + (f", ablated: {', '.join(ablate)}" if ablate else ""))
+    print(json.dumps(result, indent=2))
+    _write_json(args.json, result)
+    return 0
+
+
+def cmd_evaluate(args) -> int:
+    from services.evaluate import evaluate
+
+    spec = _spec(args)
+    ablate = _ablate(args)
+    _motions_ok()
+    if args.trials < 1:
+        raise UsageError(f"--trials {args.trials}: must be at least 1")
+    if args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: must be at least 1")
+    out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate)
+    summary = {k: v for k, v in out.items() if k != "results"}
+    print(json.dumps(summary, indent=2))
+    _write_json(args.json, out)
+    return 0
+
+
+def cmd_motions(args) -> int:
+    from getup_core.keyframes import MotionError
+    from services import motion_loader
+
+    if args.action == "schema":
+        text = json.dumps(motion_loader.schema(), indent=2) + "\n"
+        if args.out:
+            Path(args.out).write_text(text, encoding="utf-8")
+        else:
+            sys.stdout.write(text)
+        return 0
+    try:
+        motions = motion_loader.load_files(args.files) if args.files else motion_loader.load_dir()
+    except MotionError as e:
+        print(f"nao-getup motions check: error: {e}", file=sys.stderr)
+        return 2
+    for name, m in sorted(motions.items()):
+        kfs = m.keyframes()
+        print(f"ok {name:14s} {len(kfs):2d} keyframes, {sum(k.duration for k in kfs):.2f} s in all branches"
+              + (f", next {m.next}" if m.next else ""))
+    return 0
+
+
 def cmd_bench(args) -> int:
     from services import bench
 
@@ -135,6 +213,26 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seconds", type=float, default=2.0)
     p.add_argument("--snapshots", default=None, metavar="DIR", help="write PNG images every 0.25 s")
     p.set_defaults(fn=cmd_sim)
+
+    p = sub.add_parser("run", help="one get-up trial: simulator and controller in lockstep, in one process")
+    _common_world(p)
+    p.add_argument("--ablate", action="append", default=[], help="switch a method off: conditions")
+    p.add_argument("--plot", default=None, metavar="FILE.png", help="the thesis's figure 6.1 panels")
+    p.add_argument("--snapshots", default=None, metavar="DIR")
+    p.set_defaults(fn=cmd_run)
+
+    p = sub.add_parser("evaluate", help="many seeded trials in parallel, with a summary")
+    _common_world(p)
+    p.add_argument("--trials", type=int, default=50)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--ablate", action="append", default=[], help="switch a method off: conditions")
+    p.set_defaults(fn=cmd_evaluate)
+
+    p = sub.add_parser("motions", help="check motion files, or print their JSON Schema")
+    p.add_argument("action", choices=["check", "schema"])
+    p.add_argument("files", nargs="*", help="motion files (default: motions/*.yaml)")
+    p.add_argument("--out", default=None, help="schema: write to this file")
+    p.set_defaults(fn=cmd_motions)
 
     p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
     p.add_argument("what", choices=["sim", "physics", "controller"])

@@ -66,19 +66,20 @@ def _failure_class(gt, status) -> str:
     return "not_stable"
 
 
-def load_engine(ablate: tuple[str, ...] = ()) -> GetUpEngine:
+def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None) -> GetUpEngine:
     motions = motion_loader.load_dir()
     for a in ablate:
         if a not in ABLATIONS:
             raise ValueError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
     if "conditions" in ablate:
         motions = {k: without_conditions(m) for k, m in motions.items()}
-    return GetUpEngine(motions, motion_loader.limits(), EngineConfig(), ArmGeometry.from_figures(F.figures()))
+    return GetUpEngine(motions, motion_loader.limits(), EngineConfig(), ArmGeometry.from_figures(F.figures()),
+                       first_motion=first_motion)
 
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
-              snapshots: str | None = None, max_seconds: float = 30.0) -> dict:
-    engine = load_engine(ablate)
+              snapshots: str | None = None, max_seconds: float = 30.0, first_motion: str | None = None) -> dict:
+    engine = load_engine(ablate, first_motion)
     sim, start, cond = build(spec)
     limits = engine.limits
     sc = S.get(spec.scenario)

@@ -1,0 +1,269 @@
+name: front
+description: 'The front get-up run after a failed front_fast: the same swing (its timing carries the robot over the pike) with an arm backup:
+  an arm that did not come forward (shoulder pitch still >= 75 deg after the elbows bend; nominally <= 61 deg there) -> legs far apart, the arm
+  swung around them, forward again, then the swing.'
+source: Derived for this project from motions/front_fast.yaml (B-Human coderelease2019 mofs.front) after the thesis Front (MISSION 3.2); tuned
+  in simulation
+mirror: alternate
+stiffness: {head: 0.2, left_arm: 0.4, right_arm: 0.4, left_leg: 1.0, right_leg: 1.0}
+keyframes:
+- name: recover
+  duration: 0.4
+  head: [0.0, 0.0]
+  left_arm: [90.0, 76.0, 0.0, -2.0, -90.0, 0.0]
+  right_arm: [90.0, -76.0, 0.0, 2.0, 90.0, 0.0]
+  left_leg: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+  right_leg: [null, 0.0, 0.0, 0.0, 0.0, 0.0]
+  abort:
+    pitch: [-180.0, 180.0]
+    roll: [-90.0, 90.0]
+- name: ErrorPhase_0
+  duration: 0.3
+  head: [-0.0, -30.0]
+  left_arm: [68.5, 71.9, -119.5, -4.6, -90.0, 0.0]
+  right_arm: [84.6, -72.9, 119.5, 6.4, 90.0, 0.0]
+  left_leg: [0.0, 0.0, -21.3, 48.9, -27.6, 0.0]
+  right_leg: [null, 0.0, -21.2, 49.0, -27.6, 0.0]
+  abort:
+    pitch: [-10.0, 180.0]
+    roll: [-90.0, 90.0]
+- name: ErrorPhase_1
+  duration: 0.2
+  head: [0.0, -30.0]
+  left_arm: [-13.9, 68.2, -119.5, -11.1, -90.0, 0.0]
+  right_arm: [-13.5, -67.9, 119.5, 8.0, 90.0, 0.0]
+  left_leg: [-3.9, -0.2, -84.6, 121.04, -52.9, 2.3]
+  right_leg: [null, -0.7, -80.2, 121.47, -47.9, 2.2]
+  abort:
+    pitch: [-10.0, 180.0]
+    roll: [-90.0, 90.0]
+- name: ErrorPhase_2
+  duration: 0.2
+  head: [0.0, -30.0]
+  left_arm: [-13.9, 68.2, -119.5, -65.0, -90.0, 0.0]
+  right_arm: [-13.5, -67.9, 119.5, 65.0, 90.0, 0.0]
+  left_leg: [0.3, -1.6, -57.6, 41.7, -68.0, 4.5]
+  right_leg: [null, -0.6, -57.2, 42.7, -67.97, 0.3]
+  abort:
+    pitch: [-10.0, 180.0]
+    roll: [-90.0, 90.0]
+- if:
+    any:
+    - {var: joint_angle, joint: LShoulderPitch, min: 75.0}
+    - {var: joint_angle, joint: RShoulderPitch, min: 75.0}
+  then:
+  - name: legs_far_away
+    duration: 0.4
+    left_leg: [0.0, 40.0, -30.0, 0.0, 0.0, -20.0]
+    right_leg: [null, -40.0, -30.0, 0.0, 0.0, 20.0]
+    abort:
+      pitch: [-10.0, 180.0]
+      roll: [-60.0, 60.0]
+  - name: arms_around
+    duration: 0.5
+    left_arm: [90.0, 76.0, 0.0, -5.0, -90.0, 0.0]
+    right_arm: [90.0, -76.0, 0.0, 5.0, 90.0, 0.0]
+    abort:
+      pitch: [-10.0, 180.0]
+      roll: [-60.0, 60.0]
+  - name: arms_forward_again
+    duration: 0.4
+    left_arm: [-13.9, 68.2, -119.5, -11.1, -90.0, 0.0]
+    right_arm: [-13.5, -67.9, 119.5, 8.0, 90.0, 0.0]
+    left_leg: [-3.9, -0.2, -84.6, 121.0, -52.9, 2.3]
+    right_leg: [null, -0.7, -80.2, 121.0, -47.9, 2.2]
+    abort:
+      pitch: [-10.0, 180.0]
+      roll: [-60.0, 60.0]
+- name: ArmPushing_3
+  duration: 0.25
+  head: [0.0, -30.0]
+  left_arm: [-39.64, -3.87, -90.62, -88.07, -87.54, 0.0]
+  right_arm: [-39.39, 16.61, 103.36, 80.51, 84.37, 0.0]
+  left_leg: [-28.4, -17.52, -88.0, -5.29, -10.54, -20.8]
+  right_leg: [null, 17.52, -88.0, -5.9, -10.54, 20.8]
+  abort:
+    pitch: [-10.0, 160.0]
+    roll: [-90.0, 90.0]
+- name: ArmPushing_4
+  duration: 0.25
+  head: [-0.0, -30.0]
+  left_arm: [0.0, 0.7, -119.5, -2.0, -89.12, 0.0]
+  right_arm: [0.0, 5.36, 117.33, 2.0, 87.19, 0.0]
+  left_leg: [-54.24, -19.8, -87.05, 97.72, -23.53, 5.0]
+  right_leg: [null, 19.37, -88.0, 82.78, 8.0, 6.92]
+  stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
+    RElbowRoll: 1.0}
+  abort:
+    pitch: [-10.0, 160.0]
+    roll: [-90.0, 90.0]
+  wait:
+    until: {var: torso_pitch, max: 70.0}
+    max: 0.41
+    cancel: null
+  compensation:
+  - joint: LHipYawPitch
+    min: 1.0
+    max: 10.0
+    targets: {LHipPitch: 1.0, RHipPitch: 1.0}
+- name: PushingWithArmsFromGround_5
+  duration: 0.25
+  head: [-0.0, -30.0]
+  left_arm: [60.0, 20.0, null, null, null, null]
+  right_arm: [60.0, -20.0, null, null, null, null]
+  left_leg: [-50.0, 0.0, -70.0, 100.0, -15.0, -5.0]
+  right_leg: [null, 0.0, -70.0, 100.0, -15.0, 5.0]
+  stiffness: {LShoulderPitch: 0.2, LShoulderRoll: 0.2, LElbowYaw: 0.2, LElbowRoll: 0.2, LWristYaw: 0.2, LHand: 0.2, RShoulderPitch: 0.2, RShoulderRoll: 0.2,
+    RElbowYaw: 0.2, RElbowRoll: 0.2, RWristYaw: 0.2, RHand: 0.2}
+  abort:
+    pitch: [-10.0, 62.0]
+    roll: [-50.0, 50.0]
+  wait:
+    until: {var: torso_pitch, max: 45.0}
+    max: 1.0
+    cancel: 8
+  compensation:
+  - joint: LHipYawPitch
+    min: 1.0
+    max: 10.0
+    targets: {LHipPitch: 1.0, RHipPitch: 1.0, LKneePitch: 1.0, RKneePitch: 1.0}
+  - joint: LHipPitch
+    min: 0.0
+    max: 10.0
+    targets: {LAnklePitch: 0.5}
+  - joint: RHipPitch
+    min: 0.0
+    max: 10.0
+    targets: {RAnklePitch: 0.5}
+  balance:
+    phase: PushingWithArmsFromGround
+    com_goal_mm: [50.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0}
+    roll_joints: {}
+- if: {var: torso_pitch, max: 40.0}
+  then:
+  - name: ReduceVel_6
+    duration: 0.3
+    head: [-0.0, -30.0]
+    left_arm: [60.0, 20.0, null, null, null, null]
+    right_arm: [60.0, -20.0, null, null, null, null]
+    left_leg: [-40.0, 0.0, -65.0, 121.04, -35.0, -10.0]
+    right_leg: [null, 0.0, -65.0, 121.47, -35.0, 10.0]
+    abort:
+      pitch: [-60.0, 45.0]
+      roll: [-50.0, 50.0]
+    compensation:
+    - joint: HeadYaw
+      min: -15.0
+      max: -10.0
+      targets: {LAnklePitch: -0.7, LAnkleRoll: -0.35}
+    - joint: HeadYaw
+      min: 10.0
+      max: 15.0
+      targets: {RAnklePitch: 0.7, RAnkleRoll: -0.35}
+    balance:
+      phase: ReduceVel
+      com_goal_mm: [20.0, 0.0]
+      pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
+      roll_joints: {}
+  else:
+  - name: ReduceVel_7
+    duration: 0.3
+    head: [-0.0, -30.0]
+    left_arm: [60.0, 20.0, null, null, null, null]
+    right_arm: [60.0, -20.0, null, null, null, null]
+    left_leg: [-40.0, 0.0, -65.0, 121.04, -40.0, -10.0]
+    right_leg: [null, 0.0, -65.0, 121.47, -40.0, 10.0]
+    abort:
+      pitch: [-60.0, 45.0]
+      roll: [-50.0, 50.0]
+    compensation:
+    - joint: LHipYawPitch
+      min: 0.0
+      max: 20.0
+      targets: {LHipPitch: 1.0, RHipPitch: 1.0}
+    - joint: HeadYaw
+      min: -15.0
+      max: -10.0
+      targets: {LAnklePitch: -0.7, LAnkleRoll: -0.35}
+    - joint: HeadYaw
+      min: 10.0
+      max: 15.0
+      targets: {RAnklePitch: 0.7, RAnkleRoll: -0.35}
+    balance:
+      phase: ReduceVel
+      com_goal_mm: [0.0, 0.0]
+      pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
+      roll_joints: {}
+- name: ReduceVel_9
+  duration: 0.3
+  head: [0.0, -15.0]
+  left_arm: [75.0, 10.1, -100.0, -8.2, -90.0, 0.0]
+  right_arm: [75.0, -10.1, 100.0, 8.2, 90.0, 0.0]
+  left_leg: [0.0, 0.0, -55.0, 121.04, -67.8, 0.0]
+  right_leg: [null, 0.0, -55.0, 121.47, -67.8, 0.0]
+  abort:
+    pitch: [-60.0, 45.0]
+    roll: [-50.0, 50.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 1.0
+    max: 30.0
+    targets: {LHipPitch: 1.0, RHipPitch: 1.0}
+  - joint: HeadYaw
+    min: -15.0
+    max: -10.0
+    targets: {LAnklePitch: -0.7, LAnkleRoll: -0.35}
+  - joint: HeadYaw
+    min: 10.0
+    max: 15.0
+    targets: {RAnklePitch: 0.7, RAnkleRoll: -0.35}
+  balance:
+    phase: ReduceVel
+    com_goal_mm: [20.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
+    roll_joints: {}
+- name: Sit_10
+  duration: 0.2
+  head: [0.0, 0.0]
+  left_arm: [90.0, 7.0, -80.0, -2.5, -90.0, 0.0]
+  right_arm: [90.0, -7.0, 80.0, 2.5, 90.0, 0.0]
+  left_leg: [0.0, 0.0, -55.0, 121.0, -67.8, 0.0]
+  right_leg: [null, 0.0, -55.0, 121.0, -67.8, 0.0]
+  abort:
+    pitch: [-35.0, 45.0]
+    roll: [-30.0, 30.0]
+  wait:
+    until: {var: pitch_rate, min: -16.67, max: 16.67}
+    max: 1.0
+    cancel: 8
+  compensation:
+  - joint: LHipYawPitch
+    min: 1.0
+    max: 25.0
+    targets: {LHipPitch: 0.75, RHipPitch: 0.75}
+  balance:
+    phase: Sit
+    com_goal_mm: [10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
+    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+- name: Stand_11
+  duration: 0.5
+  head: [0.0, 0.0]
+  left_arm: [null, null, 0.0, null, null, null]
+  right_arm: [null, null, 0.0, null, null, null]
+  left_leg: [0.0, 0.0, -21.3, 48.9, -27.6, 0.1]
+  right_leg: [null, 0.0, -21.2, 49.0, -27.6, 0.0]
+  abort:
+    pitch: [-25.0, 30.0]
+    roll: [-25.0, 30.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: 0.0
+    max: 30.0
+    targets: {LHipPitch: 0.6, RHipPitch: 0.6, LHipRoll: 0.167, RHipRoll: -0.167}
+  balance:
+    phase: Stand
+    com_goal_mm: [10.0, 0.0]
+    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
+    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
