@@ -2,6 +2,9 @@ name: back
 source: B-Human coderelease2019 getUpEngine.cfg mofs.recoverFast + mofs.back
 next: from_split
 stiffness: {head: 0.2, left_arm: 0.6, right_arm: 0.6, left_leg: 0.9, right_leg: 0.9}
+abort:
+  pitch: &id001 [-180.0, 10.0]
+  roll: [-90.0, 90.0]
 keyframes:
 - name: recover
   duration: 0.2
@@ -11,7 +14,7 @@ keyframes:
   left_leg: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
   right_leg: [null, 0.0, 0.0, 0.0, 0.0, 0.0]
   abort:
-    pitch: [-180.0, 180.0]
+    pitch: *id001
     roll: [-90.0, 90.0]
 - name: ErrorPhase_0
   duration: 0.3

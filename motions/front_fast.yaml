@@ -2,6 +2,9 @@ name: front_fast
 source: B-Human coderelease2019 getUpEngine.cfg mofs.recoverFast + mofs.front
 mirror: alternate
 stiffness: {head: 0.2, left_arm: 0.4, right_arm: 0.4, left_leg: 1.0, right_leg: 1.0}
+abort:
+  pitch: &id001 [-10.0, 180.0]
+  roll: [-90.0, 90.0]
 keyframes:
 - name: recover
   duration: 0.4
@@ -11,7 +14,7 @@ keyframes:
   left_leg: [0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
   right_leg: [null, 0.0, 0.0, 0.0, 0.0, 0.0]
   abort:
-    pitch: [-180.0, 180.0]
+    pitch: *id001
     roll: [-90.0, 90.0]
 - name: ErrorPhase_0
   duration: 0.3

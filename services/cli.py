@@ -180,6 +180,22 @@ def cmd_motions(args) -> int:
     return 0
 
 
+def cmd_table(args) -> int:
+    from services.report import SCENARIOS, table
+    from services.sim.profiles import PROFILES
+
+    if args.randomize not in PROFILES:
+        raise UsageError(f"unknown randomization profile {args.randomize!r} (choose from {', '.join(PROFILES)})")
+    scen = tuple(args.scenarios.split(",")) if args.scenarios else SCENARIOS
+    from services.sim.scenarios import SCENARIOS as ALL
+    for s in scen:
+        if s not in ALL:
+            raise UsageError(f"unknown scenario {s!r}")
+    _motions_ok()
+    print(table(args.trials, args.seed, args.randomize, args.workers, args.out, scen, _ablate(args)), end="")
+    return 0
+
+
 def cmd_bench(args) -> int:
     from services import bench
 
@@ -227,6 +243,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--ablate", action="append", default=[], help="switch a method off: conditions")
     p.set_defaults(fn=cmd_evaluate)
+
+    p = sub.add_parser("table", help="the required-results campaigns over all get-up scenarios, as a table")
+    p.add_argument("--trials", type=int, default=50)
+    p.add_argument("--seed", type=int, default=1000)
+    p.add_argument("--randomize", default="none")
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--scenarios", default=None, help="comma-separated subset")
+    p.add_argument("--ablate", action="append", default=[])
+    p.add_argument("--out", default="results")
+    p.set_defaults(fn=cmd_table)
 
     p = sub.add_parser("motions", help="check motion files, or print their JSON Schema")
     p.add_argument("action", choices=["check", "schema"])

@@ -1,0 +1,131 @@
+"""The engine's state machine on synthetic frames, and the whole loop in the simulator."""
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from getup_core import selection
+from getup_core.engine import EngineConfig, GetUpEngine
+from getup_core.joints import INDEX, N_MOTORS
+from services import motion_loader
+from tests.helpers import STAND_LEGS, frame, pose
+
+MOTIONS = motion_loader.load_dir()
+LIM = motion_loader.limits()
+
+
+def engine(**kw):
+    return GetUpEngine(MOTIONS, LIM, EngineConfig(**kw))
+
+
+# ------------------------------------------------------------------ choosing what to do
+@pytest.mark.parametrize("kw, situation, motion", [
+    (dict(pitch_deg=2, q=pose(**STAND_LEGS)), "upright", "stand"),
+    (dict(pitch_deg=10, q=pose(LKneePitch=120, RKneePitch=120, LHipPitch=-50, RHipPitch=-50)), "sitting", "sit_to_stand"),
+    (dict(pitch_deg=-20, q=pose(LHipYawPitch=-65, LKneePitch=75, RKneePitch=75), feet=0), "split", "split_entry"),
+    (dict(pitch_deg=0, roll_deg=88, feet=0), "side", "side_roll"),
+    (dict(pitch_deg=92, feet=0, q=pose(LShoulderPitch=40, LShoulderRoll=-18, LElbowYaw=-60, LElbowRoll=-65,
+                                          RShoulderPitch=90, RShoulderRoll=-14)), "prone_on_arm", "lying_on_arm"),
+    (dict(pitch_deg=-90, feet=0, q=pose(LShoulderPitch=-100, RShoulderPitch=90)), "supine_arm_stretched", "arm_stretched"),
+    (dict(pitch_deg=91, feet=0, q=pose(LShoulderPitch=90, RShoulderPitch=90, LShoulderRoll=14, RShoulderRoll=-14)), "prone", "front_fast"),
+    (dict(pitch_deg=-89, feet=0, q=pose(LShoulderPitch=90, RShoulderPitch=90, LShoulderRoll=14, RShoulderRoll=-14)), "supine", "back"),
+])
+def test_state_choice_from_synthetic_frames(kw, situation, motion):
+    c = selection.choose(frame(**kw), 1, [], set(MOTIONS))
+    assert (c.situation, c.motion) == (situation, motion)
+
+
+def test_side_and_arm_choices_mirror():
+    assert selection.choose(frame(roll_deg=-88, feet=0), 1, [], set(MOTIONS)).mirrored is True
+    assert selection.choose(frame(roll_deg=88, feet=0), 1, [], set(MOTIONS)).mirrored is False
+    q = pose(RShoulderPitch=40, RShoulderRoll=18, RElbowYaw=60, RElbowRoll=65, LShoulderPitch=90, LShoulderRoll=14)
+    c = selection.choose(frame(pitch_deg=92, feet=0, q=q), 1, [], set(MOTIONS))
+    assert c.motion == "lying_on_arm" and c.mirrored
+
+
+def test_front_after_a_failed_front_fast():
+    f = frame(pitch_deg=91, feet=0, q=pose(LShoulderPitch=90, RShoulderPitch=90))
+    assert selection.choose(f, 2, ["front_fast"], set(MOTIONS)).motion == "front"
+    assert selection.choose(f, 3, ["front"], set(MOTIONS)).motion == "front_fast"
+
+
+# ------------------------------------------------------------------ the state machine
+def _settle_lying(e, pitch=-90.0, frames=30):
+    out = None
+    for k in range(frames):
+        out = e.step(frame(pitch_deg=pitch, feet=0, t=k * 0.01, n=k))
+    return out
+
+
+def test_lying_robot_starts_a_get_up_once_at_rest():
+    e = engine()
+    req, st = e.step(frame(pitch_deg=-90, feet=0, gyro=(0, 1.0, 0)))
+    assert st.state == "falling"
+    req, st = _settle_lying(e)
+    assert st.state == "getting_up" and st.motion == "back" and st.attempt == 1
+
+
+def test_bad_frame_is_rejected_and_the_last_request_held():
+    e = engine()
+    good_req, _ = _settle_lying(e)
+    bad = frame(pitch_deg=-90, feet=0)
+    bad.q[3] = float("nan")
+    req, st = e.step(bad)
+    assert st.frame_errors == 1
+    assert np.array_equal(req.angles, good_req.angles) and np.array_equal(req.stiffness, good_req.stiffness)
+    bad = frame(pitch_deg=-90, feet=0)
+    bad.gyro[0] = 1e6
+    req, st = e.step(bad)
+    assert st.frame_errors == 2 and np.array_equal(req.angles, good_req.angles)
+
+
+def test_abort_goes_soft_with_the_head_away_and_retries():
+    e = engine()
+    _settle_lying(e, pitch=-90)
+    # back's bounds forbid pitching forward past +10 deg while lying: a violent forward tip aborts
+    req, st = e.step(frame(pitch_deg=60, feet=0, t=0.4, n=40))
+    assert st.state == "aborting" and "pitch 60 >" in st.last_abort
+    assert np.all(req.stiffness[2:] == pytest.approx(0.2))
+    assert req.angles[INDEX["HeadPitch"]] == pytest.approx(math.radians(-25))  # falling forward: head back
+    for k in range(199):
+        req, st = e.step(frame(pitch_deg=-90, feet=0, t=0.41 + k * 0.01, n=41 + k))
+    assert st.state == "aborting"
+    req, st = e.step(frame(pitch_deg=-90, feet=0, t=2.5, n=241))
+    assert st.state == "getting_up" and st.attempt == 2
+
+
+def test_help_state_after_the_last_attempt_is_soft():
+    e = engine()
+    _settle_lying(e, pitch=-90)
+    n = 40
+    for attempt in range(1, 5):
+        req, st = e.step(frame(pitch_deg=60, feet=0, n=n))
+        assert st.state == "aborting", attempt
+        for _ in range(201):
+            n += 1
+            req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
+    assert st.state == "help"
+    assert np.all(req.stiffness <= 0.1 + 1e-9)
+
+
+def test_residual_sway_after_standing_does_not_restart_a_get_up():
+    e = engine()
+    up = pose(**STAND_LEGS)
+    for k in range(300):
+        sway = 25.0 * math.sin(k * 0.2)  # large sway, but below the 45 deg fall threshold
+        req, st = e.step(frame(pitch_deg=sway, q=up, n=k))
+        assert st.state == "standing"
+    req, st = e.step(frame(pitch_deg=60, q=up, n=301))
+    assert st.state == "falling"
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(-180, 180), st.floats(-90, 90), st.floats(-3, 3)), min_size=5, max_size=60),
+       st.lists(st.floats(-2.2, 2.2), min_size=N_MOTORS, max_size=N_MOTORS))
+def test_no_request_ever_leaves_the_joint_limits(seq, q):
+    e = engine()
+    for k, (p, r, w) in enumerate(seq):
+        req, _ = e.step(frame(pitch_deg=p, roll_deg=r, q=np.array(q), gyro=(w, w, 0), feet=abs(w) * 10, n=k))
+        assert LIM.violations(req.angles) == 0
+        assert np.all((req.stiffness >= 0) & (req.stiffness <= 1))

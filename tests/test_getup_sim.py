@@ -1,0 +1,21 @@
+"""Integration: front and back stand up in the simulator (fixed seed), judged by ground truth."""
+import pytest
+
+from services.runner import run_trial
+from services.sim.factory import TrialSpec
+
+
+@pytest.mark.parametrize("scenario, max_time", [("front", 3.6), ("back", 4.0)])
+def test_get_up_in_the_simulator(scenario, max_time):
+    r = run_trial(TrialSpec(scenario=scenario, seed=7))
+    assert r["success"], r
+    assert r["attempts"] == 1 and r["aborts"] == []
+    assert r["time_to_stand_s"] <= max_time
+    assert r["limit_violations"] == 0
+    assert r["final"]["contact_links"] == ["l_ankle", "r_ankle"]
+
+
+def test_ablated_run_still_reports_honestly():
+    r = run_trial(TrialSpec(scenario="back", seed=7), ablate=("conditions",))
+    assert r["ablate"] == ["conditions"]
+    assert isinstance(r["success"], bool) and r["limit_violations"] == 0
