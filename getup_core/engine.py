@@ -282,7 +282,7 @@ class GetUpEngine:
             return "torso angles are not finite"
         if abs(frame.torso_pitch) > math.pi + 1e-6 or abs(frame.torso_roll) > math.pi / 2 + 1e-6:
             return "torso angles out of range"
-        if np.any(np.abs(frame.q) > 2.2):
+        if np.any(np.abs(frame.q) > math.pi):
             return "joint angle out of range"
         if np.any(np.abs(frame.gyro) > 40.0) or np.any(np.abs(frame.accel) > 60.0):
             return "IMU value out of range"

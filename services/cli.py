@@ -26,14 +26,28 @@ def _common_world(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--slope-dir", default=None, help="downhill (head points down the slope) or uphill")
     ap.add_argument("--friction", type=float, default=None)
     ap.add_argument("--step-height", type=float, default=0.0, help="a step edge of this height [m] ahead of the head")
+    ap.add_argument("--push", action="append", default=[], metavar="TIME:SIDE",
+                    help="the thesis's 520 g bottle hits the torso at TIME s from the front or the back")
     ap.add_argument("--json", default=None, metavar="FILE")
+
+
+def _pushes(items) -> tuple:
+    out = []
+    for it in items:
+        t, _, side = str(it).partition(":")
+        try:
+            out.append((float(t), side))
+        except ValueError:
+            raise UsageError(f"--push {it!r}: expected TIME:front or TIME:back") from None
+    return tuple(out)
 
 
 def _spec(args):
     from services.sim.factory import TrialSpec
 
     spec = TrialSpec(scenario=args.scenario, seed=args.seed, profile=args.randomize, slope_deg=args.slope_deg,
-                     slope_dir=args.slope_dir, friction=args.friction, step_height=args.step_height)
+                     slope_dir=args.slope_dir, friction=args.friction, step_height=args.step_height,
+                     pushes=_pushes(args.push))
     try:
         spec.validate()
     except ValueError as e:

@@ -1,32 +1,33 @@
 """`make demo`: the main job on an embedded default.
 
-Until the distributed demo exists this runs, in one process, a standing NAO that is pushed
-over (scenario fall-front, seed 0) and prints what the simulator's ground truth saw.
+Until the distributed demo exists this runs, in one process and in lockstep, a standing NAO
+that is pushed over from behind (scenario fall-front, seed 0), and the get-up controller that
+brings it back to its feet. It prints the controller's timeline and the verdict of the
+simulator's ground truth (never the controller's opinion of itself).
 """
 from __future__ import annotations
 
-import math
-
 
 def main(args=None) -> int:
-    from getup_core.messages import JointRequest
-    from services.sim import scenarios as S
-    from services.sim.factory import TrialSpec, build
+    from services.runner import Trace, run_trial
+    from services.sim.factory import TrialSpec
 
-    sim, start, cond = build(TrialSpec(scenario="fall-front", seed=0))
-    try:
-        req = JointRequest(start.pose, S.get("fall-front").hold)
-        print("demo: a standing NAO V5 (5.305 kg, 25 motors) is pushed in the back at t=0.3 s")
-        for k in range(300):
-            f = sim.step(req)
-            if k % 50 == 0 or k == 299:
-                gt = sim.ground_truth()
-                print(f"  t={sim.time:4.2f}s  height {gt.torso_position[2]:.3f} m  pitch {math.degrees(gt.torso_pitch):6.1f} deg"
-                      f"  (IMU {math.degrees(f.torso_pitch):6.1f})  touching: {', '.join(gt.contact_links) or '-'}")
-        gt = sim.ground_truth()
-        cls = S.orientation_class(math.degrees(gt.torso_pitch), math.degrees(gt.torso_roll))
-        print(f"demo: the robot ended lying '{cls}' (expected 'front'); real-time factor "
-              f"{sim.time / max(sim.physics_seconds, 1e-9):.1f}x")
-        return 0 if cls == "front" else 1
-    finally:
-        sim.close()
+    print("demo: a standing NAO V5 (5.305 kg, 25 motors, 30-40 ms joint lag, real torque limits)")
+    print("      is pushed in the back at t=0.3 s; the get-up controller runs in lockstep at 100 Hz")
+    trace = Trace()
+    r = run_trial(TrialSpec(scenario="fall-front", seed=0), trace=trace)
+    prev = None
+    for t, state, motion, kf in zip(trace.t, trace.state, trace.motion, trace.keyframe):
+        key = (state, motion)
+        if key != prev:
+            print(f"  t={t:5.2f}s  {state:11s} {motion or ''}")
+        prev = key
+    f = r["final"]
+    print(f"demo: ground truth: {'STANDING' if r['success'] else 'NOT standing'} - torso {f['height_m']:.3f} m high, "
+          f"pitch {f['pitch_deg']:+.1f} deg, touching {', '.join(f['contact_links'])}")
+    if r["success"]:
+        print(f"demo: get-up started {r['time_to_start_s']:.2f} s after the fall came to rest and stood "
+              f"{r['time_to_stand_s']:.2f} s later, {r['attempts']} attempt(s), motions {' -> '.join(r['motions'])}")
+    else:
+        print(f"demo: failure class {r['failure']}, aborts {r['aborts']}")
+    return 0 if r["success"] else 1

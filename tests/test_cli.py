@@ -40,3 +40,38 @@ def test_scenarios_lists_all():
     assert r.returncode == 0
     for name in ("standing", "split", "front-on-arm", "fall-back"):
         assert name in r.stdout
+
+
+def test_motions_check_ok_and_bad_file(tmp_path):
+    r = subprocess.run(CLI + ["motions", "check"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0 and "ok back" in r.stdout
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nkeyframes:\n- duration: 0.1\n  joints: {LKneePitch: 200}\n")
+    r = subprocess.run(CLI + ["motions", "check", str(bad)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "bad.yaml: motion bad: keyframe 0.LKneePitch: angle 200.00 deg outside" in lines[0]
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["run", "--scenario", "back", "--ablate", "magic"], "--ablate 'magic'"),
+    (["evaluate", "--scenario", "back", "--trials", "0"], "--trials 0"),
+    (["table", "--scenarios", "front,nowhere", "--trials", "1"], "unknown scenario 'nowhere'"),
+])
+def test_getup_commands_reject_bad_input(argv, needle):
+    r = subprocess.run(CLI + argv, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and needle in lines[0], r.stderr
+
+
+def test_run_writes_trial_json_and_plot(tmp_path):
+    out, png = tmp_path / "t.json", tmp_path / "t.png"
+    r = subprocess.run(CLI + ["run", "--scenario", "front", "--seed", "4", "--json", str(out), "--plot", str(png)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    for k in ("scenario", "seed", "success", "attempts", "time_to_start_s", "time_to_stand_s", "motions", "aborts",
+              "failure", "limit_violations"):
+        assert k in d
+    assert d["limit_violations"] == 0 and png.stat().st_size > 10000

@@ -30,6 +30,7 @@ class TrialSpec:
     step_height: float = 0.0
     sensor_noise: bool = True
     physics_step: float | None = None
+    pushes: tuple = ()  # (time [s], 'front' | 'back'): the thesis's bottle hitting the torso
 
     def validate(self) -> None:
         S.get(self.scenario)
@@ -41,6 +42,9 @@ class TrialSpec:
             raise ValueError(f"--friction {self.friction}: friction must be a non-negative number")
         if isinstance(self.slope_dir, str) and self.slope_dir not in ("downhill", "uphill"):
             raise ValueError(f"--slope-dir {self.slope_dir!r}: choose downhill or uphill")
+        for t, side in self.pushes:
+            if side not in ("front", "back") or not (math.isfinite(t) and t >= 0):
+                raise ValueError(f"--push {t}:{side}: expected TIME:front or TIME:back with TIME >= 0")
 
 
 def slope_direction_deg(d: str | float | None) -> float | None:
@@ -68,8 +72,10 @@ def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
         cond.slope_dir_deg = sd
     if spec.friction is not None:
         cond.friction = float(spec.friction)
+    from .world import Push
+
     world = World(friction=cond.friction, slope_deg=cond.slope_deg, slope_dir_deg=cond.slope_dir_deg,
-                  step_height=spec.step_height)
+                  step_height=spec.step_height, pushes=[Push(float(t), side) for t, side in spec.pushes])
     cfg = SimConfig(condition=cond, world=world, seed=spec.seed, sensor_noise=spec.sensor_noise)
     if spec.physics_step is not None:
         cfg.physics_step = spec.physics_step

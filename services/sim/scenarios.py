@@ -110,7 +110,7 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
         larm=(90, 14, 0, -5, -90, 0), rarm=(-100, -20, 0, 5, 90, 0), lleg=(0, 5, -50, 60, 0, 0), rleg=(0, -5, -10, 10, 0, 0)),
         0, 90, "right"),
     _lying("front-on-arm", "prone, the left arm trapped under the chest after a dive", pose_vector(
-        larm=(40, -18, -60, -65, -90, 0), rarm=(90, -14, 0, 5, 90, 0)), 90, 0, "front"),
+        larm=(40, -18, -60, -65, 0, 0), rarm=(90, -14, 0, 5, 90, 0)), 90, 0, "front"),
     _lying("back-arm-stretched", "supine, the left arm stretched out above the head after a dive", pose_vector(
         larm=(-100, 15, 0, -5, -90, 0), rarm=(90, -14, 0, 5, 90, 0)), -90, 0, "back"),
     Scenario("fall-front", "standing, pushed over forwards (hit on the back)", STAND, 0, 0,
