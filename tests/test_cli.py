@@ -16,6 +16,10 @@ CLI = [sys.executable, "-m", "services.cli"]
     (["sim", "--scenario", "back", "--slope-dir", "sideways"], "choose downhill or uphill"),
 ])
 def test_bad_input_one_line_exit_2(argv, needle):
+    assert_one_line_error(argv, needle)
+
+
+def assert_one_line_error(argv, needle):
     r = subprocess.run(CLI + argv, capture_output=True, text=True, timeout=60)
     assert r.returncode == 2
     lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
@@ -59,10 +63,7 @@ def test_motions_check_ok_and_bad_file(tmp_path):
     (["table", "--scenarios", "front,nowhere", "--trials", "1"], "unknown scenario 'nowhere'"),
 ])
 def test_getup_commands_reject_bad_input(argv, needle):
-    r = subprocess.run(CLI + argv, capture_output=True, text=True, timeout=60)
-    assert r.returncode == 2
-    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and needle in lines[0], r.stderr
+    assert_one_line_error(argv, needle)
 
 
 def test_run_writes_trial_json_and_plot(tmp_path):
