@@ -30,37 +30,78 @@ def _pin_one_core() -> int | None:
         return None
 
 
-def bench_sim(seconds: float = 10.0, scenario: str = "fall-front", seed: int = 0, repeats: int = 5) -> dict:
-    """One robot, in lockstep, on one core: a standing robot is pushed over and lies; the frames
-    are contact-rich (falling, impacts, lying on the floor with joints held). Repeated, because
-    this VM's neighbours make single runs swing by +-30 %."""
+def _getup_lockstep(scenario: str, seed: int, seconds: float) -> tuple[float, float, list[float]]:
+    """Simulator and controller in lockstep for a get-up: (sim seconds of stepping, loop seconds, frame ms)."""
+    from getup_core.messages import JointRequest
+    from services.runner import load_engine
+    from services.sim import scenarios as S
+    from services.sim.factory import TrialSpec, build
+
+    engine = load_engine()
+    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed))
+    try:
+        f = sim.step(JointRequest(start.pose, S.get(scenario).hold))
+        step_s, ms = 0.0, []
+        t0 = time.perf_counter()
+        for _ in range(int(round(seconds / 0.01))):
+            req, _ = engine.step(f)
+            a = time.perf_counter()
+            f = sim.step(req)
+            d = time.perf_counter() - a
+            step_s += d
+            ms.append(d * 1e3)
+        return step_s, time.perf_counter() - t0, ms
+    finally:
+        sim.close()
+
+
+def _lying_held(scenario: str, seed: int, seconds: float) -> tuple[float, float, list[float]]:
+    """A standing robot pushed over that keeps holding its stand pose while lying (worst case:
+    every joint pressed against the floor, many contacts)."""
     from getup_core.messages import JointRequest
     from services.sim import scenarios as S
     from services.sim.factory import TrialSpec, build
+
+    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed))
+    try:
+        req = JointRequest(start.pose, S.get(scenario).hold)
+        ms = []
+        t0 = time.perf_counter()
+        for _ in range(int(round(seconds / 0.01))):
+            a = time.perf_counter()
+            sim.step(req)
+            ms.append((time.perf_counter() - a) * 1e3)
+        wall = time.perf_counter() - t0
+        return wall, wall, ms
+    finally:
+        sim.close()
+
+
+def bench_sim(seconds: float = 6.0, repeats: int = 5) -> dict:
+    """One robot, in lockstep, on one core. Two workloads, each repeated (this VM's neighbours make
+    single runs swing by +-30 %): get-ups (back and front, the controller in the loop; the figure
+    is the simulator's own stepping, the loop figure adds the controller) and a fallen robot that
+    holds its stand pose while lying (the worst case for contacts)."""
     from services.sim.simulator import PHYSICS_STEP, SOLVER_ITERATIONS
 
     core = _pin_one_core()
-    rtfs, step_ms = [], []
-    for r in range(repeats):
-        sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed + r))
-        try:
-            req = JointRequest(start.pose, S.get(scenario).hold)
-            frames = int(round(seconds / 0.01))
-            t0 = time.perf_counter()
-            for _ in range(frames):
-                a = time.perf_counter()
-                sim.step(req)
-                step_ms.append((time.perf_counter() - a) * 1e3)
-            rtfs.append(seconds / (time.perf_counter() - t0))
-        finally:
-            sim.close()
-    return {"benchmark": "sim", "scenario": scenario, "simulated_seconds_per_run": seconds, "runs": repeats,
-            "real_time_factor_median": round(float(np.median(rtfs)), 2),
-            "real_time_factor_runs": [round(x, 2) for x in rtfs],
-            "real_time_factor_of_median_frame": round(10.0 / float(np.median(step_ms)), 2),
-            "frame_step_ms": _pct(step_ms), "pinned_core": core,
-            "physics_step_s": PHYSICS_STEP, "solver_iterations": SOLVER_ITERATIONS,
-            "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine()}
+    out = {"benchmark": "sim", "runs_per_workload": repeats, "simulated_seconds_per_run": seconds,
+           "pinned_core": core, "physics_step_s": PHYSICS_STEP, "solver_iterations": SOLVER_ITERATIONS,
+           "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine()}
+    for name, fn, scenarios in (("getup", _getup_lockstep, ("back", "front")), ("lying_held", _lying_held, ("fall-front",))):
+        sim_rtf, loop_rtf, ms = [], [], []
+        for r in range(repeats):
+            for sc in scenarios:
+                step_s, loop_s, m = fn(sc, r, seconds)
+                sim_rtf.append(seconds / step_s)
+                loop_rtf.append(seconds / loop_s)
+                ms += m
+        out[name] = {"scenarios": list(scenarios),
+                     "real_time_factor_median": round(float(np.median(sim_rtf)), 2),
+                     "real_time_factor_runs": [round(x, 2) for x in sim_rtf],
+                     "loop_real_time_factor_median": round(float(np.median(loop_rtf)), 2),
+                     "frame_step_ms": _pct(ms)}
+    return out
 
 
 def bench_physics(seconds: float = 4.0) -> dict:

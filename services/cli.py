@@ -276,7 +276,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
     p.add_argument("what", choices=["sim", "physics", "controller"])
-    p.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per run (sim)")
+    p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim)")
     p.add_argument("--json", default=None, metavar="FILE")
     p.set_defaults(fn=cmd_bench)
 

@@ -107,6 +107,7 @@ class Actuators:
         self._half = 0.5 * np.asarray(cond.play, float)
         self._inv_tau = 1.0 / self.tau
         self._inv_no_load = 1.0 / params.no_load_speed
+        self._neg_vlim = -params.velocity_limit
         self._has_stuck_mask = np.isfinite(self.stuck_torque)
         self._has_stuck = bool(self._has_stuck_mask.any())
         self.reset_hold(np.zeros(N_MOTORS), np.zeros(N_MOTORS))
@@ -129,13 +130,15 @@ class Actuators:
 
     @property
     def stiffness_effective(self) -> np.ndarray:
-        return np.minimum(self.stiffness_req, heat_limit(self.temperature))
+        """Stiffness in effect this frame: the request, limited by the heat (set by begin_frame)."""
+        return self._stiffness
 
     def begin_frame(self) -> None:
         """Per-frame constants of the servo law (the request in effect changes once a frame)."""
         p = self.p
-        self._target = np.clip(self.target + self.c.offset, p.lower, p.upper)  # where the link is driven
-        self._tau0 = self.stiffness_effective * self._strength * p.effort
+        self._target = np.minimum(np.maximum(self.target + self.c.offset, p.lower), p.upper)  # where the link is driven
+        self._stiffness = np.minimum(self.stiffness_req, heat_limit(self.temperature))
+        self._tau0 = self._stiffness * self._strength * p.effort
         self._powered = self._tau0 > 1e-9
         self._hold_cap = np.maximum(self._tau0, p.friction)
 
@@ -147,10 +150,10 @@ class Actuators:
         p = self.p
         err = self._target - q
         inside = np.abs(err) <= self._half
-        v_des = np.clip((self._target - np.sign(err) * self._half - q) * self._inv_tau,
-                        -p.velocity_limit, p.velocity_limit)
+        v_des = (self._target - np.sign(err) * self._half - q) * self._inv_tau
+        np.minimum(np.maximum(v_des, self._neg_vlim, out=v_des), p.velocity_limit, out=v_des)
         v_des[inside] = 0.0
-        droop = np.clip(1.0 - np.abs(qd) * self._inv_no_load, 0.0, 1.0)
+        droop = np.maximum(1.0 - np.abs(qd) * self._inv_no_load, 0.0)
         cap = np.where(v_des * qd > 0.0, self._tau0 * droop, self._tau0)
         np.maximum(cap, p.friction, out=cap)
         free = inside | ~self._powered
