@@ -249,6 +249,10 @@ class GetUpEngine:
         self.status.state = state
         self.state_t = 0.0
         self.rest_count = 0
+        if state not in ("getting_up", "settling"):
+            self.status.keyframe = self.status.keyframe_name = self.status.waiting_for = None
+            if state != "standing":
+                self.status.motion = None
 
     def _start_motion(self, name: str, mirror: bool, start: np.ndarray, bounds: Bounds | None = None) -> None:
         m = self.motions[name]
