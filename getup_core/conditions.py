@@ -65,22 +65,28 @@ class Observation:
 
     def __init__(self, torso_pitch: float = 0.0, torso_roll: float = 0.0, pitch_rate: float = 0.0,
                  roll_rate: float = 0.0, errors: dict[int, "object"] | None = None, sitting: bool = False,
-                 time_waited: float = 0.0, attempt: int = 1, angles=None) -> None:
+                 time_waited: float = 0.0, attempt: int = 1, angles=None, history=None) -> None:
         self.torso_pitch = torso_pitch  # all in degrees / deg/s / s
         self.torso_roll = torso_roll
         self.pitch_rate = pitch_rate
         self.roll_rate = roll_rate
-        self.errors = errors or {}  # frames back -> MOTORS-ordered error vector [deg]
+        self.errors = errors or {}  # frames back -> MOTORS-ordered error vector [deg] (given directly) ...
+        self.history = history  # ... or computed on demand from past requests [rad] and `angles`
         self.sitting = sitting
         self.time_waited = time_waited
         self.attempt = attempt
         self.angles = angles  # measured joint angles [deg], MOTORS order
 
     def error(self, joint: str, frames: int) -> float:
+        """Request `frames` frames ago minus measured [deg]; 0 until that much history exists."""
         vec = self.errors.get(frames)
-        if vec is None:
+        if vec is not None:
+            return float(vec[INDEX[joint]])
+        k = max(frames, 1)
+        if self.history is None or self.angles is None or len(self.history) < k:
             return 0.0
-        return float(vec[INDEX[joint]])
+        i = INDEX[joint]
+        return math.degrees(float(self.history[-k][i])) - float(self.angles[i])
 
     def value(self, leaf: Leaf) -> float:
         v = leaf.var

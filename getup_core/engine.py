@@ -234,16 +234,11 @@ class GetUpEngine:
 
     # ------------------------------------------------------------------ helpers
     def _obs(self, frame: SensorFrame) -> C.Observation:
-        errors = {}
-        q = np.degrees(frame.q)
-        for k in range(0, HISTORY):
-            idx = -max(k, 1)
-            if len(self.history) >= max(k, 1):
-                errors[k] = np.degrees(self.history[idx]) - q
+        """What conditions may read this frame; joint errors are computed only when asked for."""
         return C.Observation(torso_pitch=DEG(frame.torso_pitch), torso_roll=DEG(frame.torso_roll),
                              pitch_rate=DEG(float(frame.gyro[1])), roll_rate=DEG(float(frame.gyro[0])),
-                             errors=errors, sitting=selection.is_sitting(frame), attempt=max(1, self.status.attempt),
-                             angles=q)
+                             sitting=selection.is_sitting(frame), attempt=max(1, self.status.attempt),
+                             angles=np.degrees(frame.q), history=self.history)
 
     def _enter(self, state: str) -> None:
         self.status.state = state

@@ -33,6 +33,7 @@ is the left one's motor: it must be null or equal to the left value. Conditions:
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -324,8 +325,6 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
     for f in MOTION_REQUIRED:
         if f not in d:
             raise ctx.err("motion", f"missing field {f!r}")
-    import re
-
     if not isinstance(d["name"], str) or not re.fullmatch(r"[a-z][a-z0-9_]*", d["name"]):
         raise ctx.err("motion.name", "expected a lower-case identifier")
     mirror = d.get("mirror", "none")

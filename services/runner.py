@@ -100,7 +100,7 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
             if t_first is None and sc.name == "standing" and k == 0:
                 t_first = frame.time  # nothing to get up from: the trial starts standing
             frame = sim.step(req)
-            gt = sim.ground_truth()
+            gt = sim.ground_truth(with_com=False)
             if t_rest is None and sim.time > 0.35:
                 w = np.linalg.norm(sim.client.getBaseVelocity(sim.robot)[1])
                 tilt = max(abs(gt.torso_pitch), abs(gt.torso_roll))

@@ -350,11 +350,12 @@ class Simulator:
         _, quat = self.torso_pose()
         return angles_from_up(_quat_matrix(quat).T @ self.up)
 
-    def ground_truth(self) -> GroundTruth:
+    def ground_truth(self, with_com: bool = True) -> GroundTruth:
+        """The truth; `with_com=False` skips the whole-body CoM (NaN) where only pose and contacts matter."""
         pos, quat = self.torso_pose()
         pitch, roll = self.true_angles()
         return GroundTruth(time=self.time, torso_position=pos, torso_quaternion=quat,
-                           torso_pitch=pitch, torso_roll=roll, com=self.com(),
+                           torso_pitch=pitch, torso_roll=roll, com=self.com() if with_com else np.full(3, np.nan),
                            contact_links=self.contact_links())
 
     def true_joint_angles(self) -> np.ndarray:
