@@ -157,8 +157,8 @@ def mirror(c: Condition) -> Condition:
 
 def parse(d) -> Condition:
     """Build a condition from its motion-file form; raises ConditionError naming the field."""
-    if not isinstance(d, dict):
-        raise ConditionError("condition: expected a mapping")
+    if not isinstance(d, dict) or not all(isinstance(k, str) for k in d):
+        raise ConditionError("condition: expected a mapping with string keys")
     keys = set(d)
     if keys & {"all", "any"}:
         if len(keys) != 1:
@@ -179,7 +179,7 @@ def parse(d) -> Condition:
     if unknown:
         raise ConditionError(f"condition: unknown key {sorted(unknown)[0]!r}")
     var = d.get("var")
-    if var not in VARIABLES:
+    if not isinstance(var, str) or var not in VARIABLES:
         raise ConditionError(f"condition.var: unknown variable {var!r} (one of {', '.join(VARIABLES)})")
     lo = d.get("min", -math.inf)
     hi = d.get("max", math.inf)
@@ -195,7 +195,7 @@ def parse(d) -> Condition:
         raise ConditionError("condition.not: expected true or false")
     joint = d.get("joint")
     if var in ("joint_angle", "joint_error", "abs_joint_error"):
-        if joint not in INDEX:
+        if not isinstance(joint, str) or joint not in INDEX:
             raise ConditionError(f"condition.joint: unknown joint {joint!r}")
     elif joint is not None:
         raise ConditionError(f"condition.joint: not used by {var!r}")

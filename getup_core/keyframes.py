@@ -181,6 +181,8 @@ def _stiffness(d, ctx: _Ctx, where: str) -> np.ndarray:
     out = np.full(N_MOTORS, np.nan)
     if not isinstance(d, dict):
         raise ctx.err(where, "expected a mapping of limb or joint -> stiffness 0..1")
+    if not all(isinstance(k, str) for k in d):
+        raise ctx.err(where, "limb and joint names must be strings")
     for key in sorted(d, key=lambda k: (k not in STIFFNESS_GROUPS, k)):  # groups first, joints override
         v = _number(d[key], ctx, f"{where}.{key}")
         if not 0.0 <= v <= 1.0:
@@ -196,7 +198,7 @@ def _stiffness(d, ctx: _Ctx, where: str) -> np.ndarray:
 
 
 def _bounds(d, ctx: _Ctx, where: str) -> Bounds:
-    if not isinstance(d, dict) or set(d) - {"pitch", "roll"} or not d:
+    if not isinstance(d, dict) or not d or not all(isinstance(x, str) for x in d) or set(d) - {"pitch", "roll"}:
         raise ctx.err(where, "expected {pitch: [min, max], roll: [min, max]}")
     vals = {}
     for k in ("pitch", "roll"):
@@ -221,6 +223,8 @@ def _keyframe(d: dict, ctx: _Ctx, where: str, limits: JointLimits | None) -> Key
     index = ctx.counter
     ctx.counter += 1
     where = f"keyframe {index}" + (f" ({d['name']})" if isinstance(d.get("name"), str) else "")
+    if not all(isinstance(k, str) for k in d):
+        raise ctx.err(where, "field names must be strings")
     unknown = set(d) - set(KEYFRAME_FIELDS)
     if unknown:
         raise ctx.err(where, f"unknown field {sorted(unknown)[0]!r}")
@@ -248,8 +252,11 @@ def _keyframe(d: dict, ctx: _Ctx, where: str, limits: JointLimits | None) -> Key
                                   "must equal LHipYawPitch (one motor) or be null")
                 continue
             targets[INDEX[j]] = a
-    for j, v in (d.get("joints") or {}).items():
-        if j not in INDEX or j == "RHipYawPitch":
+    joints = d.get("joints") or {}
+    if not isinstance(joints, dict):
+        raise ctx.err(f"{where}.joints", "expected a mapping of joint -> angle [deg]")
+    for j, v in joints.items():
+        if not isinstance(j, str) or j not in INDEX or j == "RHipYawPitch":
             raise ctx.err(f"{where}.joints.{j}", f"unknown joint {j!r}" if j not in INDEX else "use LHipYawPitch (one motor)")
         targets[INDEX[j]] = math.radians(_number(v, ctx, f"{where}.joints.{j}"))
     if limits is not None:
@@ -259,8 +266,11 @@ def _keyframe(d: dict, ctx: _Ctx, where: str, limits: JointLimits | None) -> Key
                               f"{math.degrees(limits.lower[i]):.2f}..{math.degrees(limits.upper[i]):.2f}")
         targets = np.where(np.isnan(targets), np.nan, limits.clip(np.nan_to_num(targets)))
     off = np.zeros(N_MOTORS, bool)
-    for j in d.get("off") or []:
-        if j not in INDEX:
+    off_list = d.get("off") or []
+    if not isinstance(off_list, list):
+        raise ctx.err(f"{where}.off", "expected a list of joint names")
+    for j in off_list:
+        if not isinstance(j, str) or j not in INDEX:
             raise ctx.err(f"{where}.off", f"unknown joint {j!r}")
         off[INDEX[j]] = True
     stiff = _stiffness(d["stiffness"], ctx, f"{where}.stiffness") if "stiffness" in d else np.full(N_MOTORS, np.nan)
@@ -268,7 +278,8 @@ def _keyframe(d: dict, ctx: _Ctx, where: str, limits: JointLimits | None) -> Key
     wait = None
     if "wait" in d:
         w = d["wait"]
-        if not isinstance(w, dict) or "until" not in w or set(w) - {"until", "max", "cancel"}:
+        if (not isinstance(w, dict) or not all(isinstance(x, str) for x in w) or "until" not in w
+                or set(w) - {"until", "max", "cancel"}):
             raise ctx.err(f"{where}.wait", "expected {until: CONDITION, max: seconds, cancel: count or null}")
         mx = _number(w.get("max", DEFAULT_WAIT_MAX), ctx, f"{where}.wait.max")
         if mx < 0:
@@ -296,14 +307,19 @@ def _items(lst, ctx: _Ctx, where: str, limits) -> tuple:
 def _block(d: dict, ctx: _Ctx, limits) -> Block:
     index = ctx.counter
     where = f"keyframe {index} (block)"
+    if not all(isinstance(k, str) for k in d):
+        raise ctx.err(where, "field names must be strings")
     unknown = set(d) - {"if", "then", "elif", "else"}
     if unknown:
         raise ctx.err(where, f"unknown field {sorted(unknown)[0]!r}")
     if "then" not in d:
         raise ctx.err(where, "missing field 'then'")
     branches = [Branch(_condition(d["if"], ctx, f"{where}.if"), _items(d["then"], ctx, f"{where}.then", limits))]
-    for k, e in enumerate(d.get("elif") or []):
-        if not isinstance(e, dict) or set(e) != {"if", "then"}:
+    elifs = d.get("elif") or []
+    if not isinstance(elifs, list):
+        raise ctx.err(f"{where}.elif", "expected a list of {if: CONDITION, then: [...]}")
+    for k, e in enumerate(elifs):
+        if not isinstance(e, dict) or not all(isinstance(x, str) for x in e) or set(e) != {"if", "then"}:
             raise ctx.err(f"{where}.elif[{k}]", "expected {if: CONDITION, then: [...]}")
         branches.append(Branch(_condition(e["if"], ctx, f"{where}.elif[{k}].if"),
                                _items(e["then"], ctx, f"{where}.elif[{k}].then", limits)))
@@ -319,6 +335,8 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
         raise MotionError(f"{source}: expected a mapping with a motion")
     if isinstance(d.get("name"), str):
         ctx.motion = d["name"]
+    if not all(isinstance(k, str) for k in d):
+        raise ctx.err("motion", "field names must be strings")
     unknown = set(d) - set(MOTION_FIELDS)
     if unknown:
         raise ctx.err("motion", f"unknown field {sorted(unknown)[0]!r}")
