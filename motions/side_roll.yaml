@@ -2,7 +2,8 @@ name: side_roll
 description: >-
   Lying on the right side (mirrored for the left side): the upper arm reaches behind the back,
   the upper leg swings back and the lower arm goes over the head, so the robot rolls onto its
-  back; the engine then chooses the back get-up.
+  back (waiting until the lower arm is beside the body, so the back get-up
+  starts alike on both sides); the engine then chooses the back get-up.
 source: >-
   Written for this project after B-Human coderelease2019 mofs.recoverFromSideBack (arms out,
   upper hip pitch back), which rolled the simulated NAO off its side only every few tries.
@@ -18,6 +19,7 @@ keyframes:
   right_leg: [null, 0.0, -20.0, 20.0, 0.0, 0.0]
 - name: roll
   duration: 0.4
+  wait: {until: {var: joint_angle, joint: RShoulderPitch, min: 45.0}, max: 0.4, cancel: null}
   head: [0.0, 0.0]
   left_arm: [119.0, 10.0, 0.0, -5.0, -90.0, 0.0]
   right_arm: [90.0, -20.0, 0.0, 5.0, 90.0, 0.0]
