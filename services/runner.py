@@ -48,7 +48,7 @@ class Trace:
 
 
 def upright_on_feet(gt) -> bool:
-    return (gt.torso_position[2] >= HOLD_HEIGHT and abs(gt.torso_pitch) <= HOLD_TILT
+    return bool(gt.torso_position[2] >= HOLD_HEIGHT and abs(gt.torso_pitch) <= HOLD_TILT
             and abs(gt.torso_roll) <= HOLD_TILT and bool(gt.contact_links) and set(gt.contact_links) <= FEET)
 
 
