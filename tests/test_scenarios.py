@@ -84,11 +84,16 @@ def test_profile_none_still_perturbs_the_start_and_the_noise():
     assert a[0]["q"] != b[0]["q"]
 
 
-@pytest.mark.parametrize("profile", ["none", "dr", "worn", "stress"])
+@pytest.mark.parametrize("profile", ["none", "dr", "worn", "stress", "naoqi_effort"])
 def test_profiles_build(profile):
     sim, start, cond = build(TrialSpec(scenario="back", seed=3, profile=profile))
     try:
         assert cond.profile == profile
+        if profile == "naoqi_effort":
+            from services.sim import figures as F
+            from getup_core.joints import INDEX
+            i = INDEX["LKneePitch"]
+            assert cond.strength[i] * F.effort("LKneePitch") == pytest.approx(F.joint("LKneePitch")["effort_urdf"])
         sim.step(JointRequest(start.pose, np.full(start.pose.size, 0.5)))
     finally:
         sim.close()

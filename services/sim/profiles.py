@@ -12,6 +12,7 @@ stronger than the figures, except `dr`'s motor strength up to x1.1 (the motor da
 | dr     | friction 0.4-1.2, link masses x0.9-1.1, trunk CoM +-1 cm, motor strength x0.8-1.1, servo gain x0.85-1.15, joint offsets +-2 deg, extra delay 0-2 frames, slope 0-2 deg any direction, play 0-3 deg |
 | worn   | the thesis's realistic condition: strength 0.7-1.0 per joint, play 0-6 deg, a lagging HipYawPitch (strength 0.6-0.8, servo gain x0.5-0.7), a hip pitch stuck under load with probability 0.5 (either side), knees and ankles hot (75-105 C) |
 | stress | friction 0.25-1.5, strength 0.7-1.0, slope 0-3 deg any direction, one arm blocked (its shoulder pitch does not move) and that arm's elbow-roll sensor defective with probability 0.5 |
+| naoqi_effort | sensitivity check, not a robot condition: the nominal robot with every joint's torque at rest capped at NAOqi's URDF effort instead of 80 % of stall (strength = NAOqi effort / effort) |
 
 The start pose perturbation and the sensor noise are drawn by the scenario from the same seed,
 under every profile including `none`.
@@ -24,7 +25,7 @@ import numpy as np
 
 from getup_core.joints import INDEX, MOTORS, N_MOTORS
 
-PROFILES = ("none", "dr", "worn", "stress")
+PROFILES = ("none", "dr", "worn", "stress", "naoqi_effort")
 
 DEFAULT_FRICTION = 0.7  # turf-like; B-Human-derived soleFriction 0.7 (figures, foot_sole.friction_hints)
 TRANSPORT_DELAY_FRAMES = 2  # DCM timed-command pipeline: a request acts two frames later
@@ -94,6 +95,11 @@ def draw(profile: str, rng: np.random.Generator, links: list[str]) -> Condition:
         raise ValueError(f"unknown randomization profile {profile!r} (choose from {', '.join(PROFILES)})")
     c = Condition(profile=profile, play=nominal_play())
     if profile == "none":
+        return c
+    if profile == "naoqi_effort":
+        from . import figures as F
+
+        c.strength = np.array([F.joint(n)["effort_urdf"] / F.effort(n) for n in MOTORS])
         return c
     if profile == "dr":
         c.friction = float(rng.uniform(0.4, 1.2))
