@@ -227,7 +227,6 @@ class GetUpEngine:
         stand = motions[config.stand_motion].keyframes()[-1]
         self.stand_pose = np.where(np.isnan(stand.targets), 0.0, stand.targets)
         self.stand_stiffness = motions[config.stand_motion].stiffness.copy()
-        self.limit_violations = 0
         if first_motion is not None and first_motion not in motions:
             raise ValueError(f"unknown motion {first_motion!r}")
         self.first_motion = first_motion  # testing aid: the first decision plays this motion
@@ -302,7 +301,6 @@ class GetUpEngine:
         angles, stiffness = self._state_machine(frame)
         angles = self.limits.clip(np.nan_to_num(angles))
         stiffness = np.clip(np.nan_to_num(stiffness), 0.0, 1.0)
-        self.limit_violations += self.limits.violations(angles)
         req = JointRequest(angles, stiffness)
         self.last = req
         self.history.append(angles.copy())

@@ -39,7 +39,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import conditions as C
-from .joints import INDEX, LIMBS, MOTORS, N_MOTORS, mirror_name, mirror_vector
+from .joints import ARMS, INDEX, LEGS, LIMBS, MOTORS, N_MOTORS, mirror_name, mirror_vector
 from .limits import JointLimits
 
 FRAME = 0.01
@@ -48,8 +48,7 @@ LEG_ORDER = ("HipYawPitch", "HipRoll", "HipPitch", "KneePitch", "AnklePitch", "A
 LIMB_LISTS = {"head": ("HeadYaw", "HeadPitch"),
               "left_arm": tuple("L" + j for j in ARM_ORDER), "right_arm": tuple("R" + j for j in ARM_ORDER),
               "left_leg": tuple("L" + j for j in LEG_ORDER), "right_leg": tuple("R" + j for j in LEG_ORDER)}
-STIFFNESS_GROUPS = {**{k: v for k, v in LIMBS.items()}, "arms": LIMBS["left_arm"] + LIMBS["right_arm"],
-                    "legs": LIMBS["left_leg"] + LIMBS["right_leg"], "all": tuple(MOTORS)}
+STIFFNESS_GROUPS = {**LIMBS, "arms": ARMS, "legs": LEGS, "all": tuple(MOTORS)}
 
 MOTION_FIELDS = {  # field -> (JSON Schema, description); the validator and the schema both use these
     "name": ({"type": "string", "pattern": "^[a-z][a-z0-9_]*$"}, "unique motion name"),

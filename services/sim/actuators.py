@@ -101,7 +101,6 @@ class Actuators:
         self.target = np.zeros(N_MOTORS)  # request in effect (joint-sensor coordinates) [rad]
         self.stiffness_req = np.zeros(N_MOTORS)
         self.queue: deque[tuple[np.ndarray, np.ndarray]] = deque()
-        self.last_torque = np.zeros(N_MOTORS)
         self.stuck = np.zeros(N_MOTORS, bool)
         self._strength = np.asarray(cond.strength, float)
         self._half = 0.5 * np.asarray(cond.play, float)
@@ -167,6 +166,5 @@ class Actuators:
 
     def end_frame(self, torque_mean: np.ndarray) -> None:
         """Advance the heat model by one frame with the mean applied torque of that frame."""
-        self.last_torque = torque_mean
         x = torque_mean / self.p.continuous_torque
         self.temperature += self.frame_dt * (HEAT_RATE * x * x - (self.temperature - AMBIENT_C) / COOL_TIME)
