@@ -32,13 +32,14 @@ class TiltEstimator:
         self.dt = dt
         self.gain = dt / time_constant
         self.accept = accept  # accept the accelerometer when | |a| - g | < accept * g
-        self.up: np.ndarray | None = None
+        self.up: tuple[float, float, float] | None = None  # world up in the torso frame
 
-    def reset(self, accel: np.ndarray) -> None:
-        n = float(np.linalg.norm(accel))
-        self.up = np.asarray(accel, float) / n if n > 1e-6 else np.array([0.0, 0.0, 1.0])
+    def reset(self, accel) -> None:
+        ax, ay, az = (float(v) for v in accel)
+        n = math.sqrt(ax * ax + ay * ay + az * az)
+        self.up = (ax / n, ay / n, az / n) if n > 1e-6 else (0.0, 0.0, 1.0)
 
-    def update(self, gyro: np.ndarray, accel: np.ndarray) -> tuple[float, float]:
+    def update(self, gyro, accel) -> tuple[float, float]:
         """One frame: rotate the up vector with the gyro, then correct it towards the accelerometer.
 
         Written with plain floats: it runs every 10 ms and numpy's per-call overhead dominates
@@ -46,7 +47,7 @@ class TiltEstimator:
         """
         if self.up is None:
             self.reset(accel)
-        ux, uy, uz = (float(v) for v in self.up)
+        ux, uy, uz = self.up
         wx, wy, wz = (float(v) for v in gyro)
         wn = math.sqrt(wx * wx + wy * wy + wz * wz)
         angle = wn * self.dt
@@ -65,5 +66,5 @@ class TiltEstimator:
             ux, uy, uz = ux + g * (ax / n - ux), uy + g * (ay / n - uy), uz + g * (az / n - uz)
         m = math.sqrt(ux * ux + uy * uy + uz * uz)
         ux, uy, uz = ux / m, uy / m, uz / m
-        self.up = np.array([ux, uy, uz])
+        self.up = (ux, uy, uz)
         return math.atan2(-ux, uz), math.atan2(uy, math.hypot(ux, uz))

@@ -78,6 +78,18 @@ def test_same_seed_gives_bit_identical_frames():
     assert c != a
 
 
+def test_same_seed_gives_bit_identical_frames_in_a_fresh_process():
+    """Campaign workers and the bus simulator are separate processes: the world must not depend
+    on what else ran in this one (Bullet's pair order, RNG state)."""
+    import multiprocessing as mp
+
+    with mp.get_context("spawn").Pool(1) as pool:
+        there = pool.apply(_trace, (5,))
+    _trace(6)  # something else ran here first
+    here = _trace(5)
+    assert here == there
+
+
 def test_profile_none_still_perturbs_the_start_and_the_noise():
     a, _ = _trace(1, "none", 5)
     b, _ = _trace(2, "none", 5)

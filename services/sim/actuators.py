@@ -47,11 +47,13 @@ DEFAULT_SERVO_LAG = 0.015  # s, for joints without a PT2 fit (head, arms)
 MIN_SERVO_LAG = 0.010  # never faster than the 10 ms physics step can integrate
 
 
+_HEAT_XS = np.array([AMBIENT_C] + [t for t, _ in HEAT_LIMIT_TABLE])
+_HEAT_YS = np.array([1.0] + [s for _, s in HEAT_LIMIT_TABLE])
+
+
 def heat_limit(temperature: np.ndarray) -> np.ndarray:
     """Maximum stiffness the firmware allows at a temperature (piecewise linear)."""
-    xs = [AMBIENT_C] + [t for t, _ in HEAT_LIMIT_TABLE]
-    ys = [1.0] + [s for _, s in HEAT_LIMIT_TABLE]
-    return np.interp(temperature, xs, ys)
+    return np.interp(temperature, _HEAT_XS, _HEAT_YS)
 
 
 @dataclass
@@ -122,8 +124,8 @@ class Actuators:
 
     def command(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
         """A new request enters the pipeline; the oldest one takes effect. Clipped to the limits."""
-        a = np.clip(np.asarray(angles, float), self.p.lower, self.p.upper)
-        s = np.clip(np.asarray(stiffness, float), 0.0, 1.0)
+        a = np.minimum(np.maximum(np.asarray(angles, float), self.p.lower), self.p.upper)
+        s = np.minimum(np.maximum(np.asarray(stiffness, float), 0.0), 1.0)
         self.queue.append((a, s))
         self.target, self.stiffness_req = self.queue.popleft()
 
@@ -138,7 +140,7 @@ class Actuators:
         self._target = np.minimum(np.maximum(self.target + self.c.offset, p.lower), p.upper)  # where the link is driven
         self._stiffness = np.minimum(self.stiffness_req, heat_limit(self.temperature))
         self._tau0 = self._stiffness * self._strength * p.effort
-        self._powered = self._tau0 > 1e-9
+        self._unpowered = self._tau0 <= 1e-9
         self._hold_cap = np.maximum(self._tau0, p.friction)
 
     def substep(self, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -148,14 +150,13 @@ class Actuators:
         """
         p = self.p
         err = self._target - q
-        inside = np.abs(err) <= self._half
-        v_des = (self._target - np.sign(err) * self._half - q) * self._inv_tau
+        v_des = (err - np.sign(err) * self._half) * self._inv_tau  # towards the near edge of the dead band
         np.minimum(np.maximum(v_des, self._neg_vlim, out=v_des), p.velocity_limit, out=v_des)
-        v_des[inside] = 0.0
-        droop = np.maximum(1.0 - np.abs(qd) * self._inv_no_load, 0.0)
-        cap = np.where(v_des * qd > 0.0, self._tau0 * droop, self._tau0)
-        np.maximum(cap, p.friction, out=cap)
-        free = inside | ~self._powered
+        # Inside the dead band, or unpowered, the link is held by gear friction only.
+        free = (np.abs(err) <= self._half) | self._unpowered
+        v_des[free] = 0.0
+        droop = np.where(v_des * qd > 0.0, np.maximum(1.0 - np.abs(qd) * self._inv_no_load, 0.0), 1.0)
+        cap = np.maximum(self._tau0 * droop, p.friction)
         cap[free] = p.friction[free]
         if self._has_stuck:
             # Stuck under load: the joint holds still (with what torque it has) while the load is high.

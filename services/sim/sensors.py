@@ -36,7 +36,7 @@ class SensorModel:
         self.offset = offset
         self.defect = defect
         self.frozen: np.ndarray | None = None
-        self.gyro_bias = rng.uniform(-GYRO_BIAS, GYRO_BIAS, 3) if noise else np.zeros(3)
+        self.gyro_bias = tuple(float(b) for b in (rng.uniform(-GYRO_BIAS, GYRO_BIAS, 3) if noise else np.zeros(3)))
         self.fusion = TiltEstimator()
         self.begin_frame()
 
@@ -45,6 +45,7 @@ class SensorModel:
     def begin_frame(self) -> None:
         """Draw this frame's noise in one call (fixed order, so a seed gives the same frame)."""
         self._z = self.rng.standard_normal(self.NOISE_DRAWS) if self.noise else np.zeros(self.NOISE_DRAWS)
+        self._zl = self._z.tolist()  # the same draws as floats, for the 3- and 4-vectors
         self._k = 0
 
     def _n(self, sigma: float | np.ndarray, size: int) -> np.ndarray:
@@ -63,28 +64,45 @@ class SensorModel:
     def torque(self, applied: np.ndarray) -> np.ndarray:
         return applied + self._n(TORQUE_NOISE_FRACTION * self.effort, N_MOTORS)
 
-    def imu(self, omega_torso: np.ndarray, specific_force: np.ndarray) -> tuple[np.ndarray, np.ndarray, float, float]:
-        gyro = omega_torso + self.gyro_bias + self._n(GYRO_NOISE, 3)
-        accel = np.clip(specific_force + self._n(ACCEL_NOISE, 3), -ACCEL_RANGE, ACCEL_RANGE)
+    def imu(self, omega_torso, specific_force) -> tuple[np.ndarray, np.ndarray, float, float]:
+        """Gyro and accelerometer readings (3-vectors in the torso frame) and the fused tilt.
+
+        Plain floats: numpy's per-call overhead dominates for 3-vectors, and this runs every frame.
+        """
+        z, k = self._zl, self._k
+        self._k = k + 6
+        b = self.gyro_bias
+        gyro = (omega_torso[0] + b[0] + z[k] * GYRO_NOISE, omega_torso[1] + b[1] + z[k + 1] * GYRO_NOISE,
+                omega_torso[2] + b[2] + z[k + 2] * GYRO_NOISE)
+        accel = tuple(min(ACCEL_RANGE, max(-ACCEL_RANGE, specific_force[i] + z[k + 3 + i] * ACCEL_NOISE))
+                      for i in range(3))
         pitch, roll = self.fusion.update(gyro, accel)
-        return gyro, accel, pitch, roll
+        return np.array(gyro), np.array(accel), pitch, roll
 
     def reset_fusion(self, specific_force: np.ndarray) -> None:
         self.fusion.reset(specific_force)
 
-    def fsr(self, forces: np.ndarray) -> np.ndarray:
-        return np.clip(forces + self._n(FSR_NOISE, 4), 0.0, FSR_RANGE)
+    def fsr(self, forces) -> np.ndarray:
+        z, k = self._zl, self._k
+        self._k = k + 4
+        return np.array([min(FSR_RANGE, max(0.0, forces[i] + z[k + i] * FSR_NOISE)) for i in range(4)])
 
 
-def fsr_split(points: list[tuple[np.ndarray, float]], fsr_xy: np.ndarray) -> np.ndarray:
+def fsr_box(fsr_xy: np.ndarray) -> tuple[float, float, float, float]:
+    """(front x, rear x, left y, right y) of the FSR rectangle from the 4x2 positions FL, FR, RL, RR."""
+    return (float(fsr_xy[0, 0]), float(fsr_xy[2, 0]), 0.5 * float(fsr_xy[0, 1] + fsr_xy[2, 1]),
+            0.5 * float(fsr_xy[1, 1] + fsr_xy[3, 1]))
+
+
+def fsr_split(points: list[tuple[tuple[float, float], float]], fsr_xy) -> tuple[float, float, float, float]:
     """Distribute contact normal forces (point in the foot frame, force) onto 4 FSRs.
 
-    fsr_xy: 4x2 positions (FL, FR, RL, RR). Bilinear weights over the FSR rectangle, the point
+    fsr_xy: 4x2 positions (FL, FR, RL, RR), or their `fsr_box`. Bilinear weights over the FSR rectangle, the point
     clamped into it: a force at a corner loads that sensor only.
     """
-    x_front, x_rear = float(fsr_xy[0, 0]), float(fsr_xy[2, 0])
-    y_left = 0.5 * float(fsr_xy[0, 1] + fsr_xy[2, 1])
-    y_right = 0.5 * float(fsr_xy[1, 1] + fsr_xy[3, 1])
+    if not points:
+        return (0.0, 0.0, 0.0, 0.0)
+    x_front, x_rear, y_left, y_right = fsr_xy if isinstance(fsr_xy, tuple) else fsr_box(fsr_xy)
     fl = fr = rl = rr = 0.0
     for p, f in points:
         a = min(1.0, max(0.0, (p[0] - x_rear) / (x_front - x_rear)))  # 1 = front
@@ -93,4 +111,4 @@ def fsr_split(points: list[tuple[np.ndarray, float]], fsr_xy: np.ndarray) -> np.
         fr += f * a * (1 - b)
         rl += f * (1 - a) * b
         rr += f * (1 - a) * (1 - b)
-    return np.array([fl, fr, rl, rr])
+    return (fl, fr, rl, rr)

@@ -4,7 +4,7 @@
 the actuator law applied in each), and returns the SensorFrame the robot measured. The
 ground truth (`ground_truth()`) is for evaluation only; the controller never sees it.
 
-Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 30
+Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 20
 solver iterations. The feasibility runs saw no difference in get-up outcome between 1, 2 and
 5 ms; the contact-sensitive checks in tests (scenarios settle to their orientations, standing
 holds still) pass at 5 ms, and it is what makes >= 15x real time possible on one core.
@@ -30,7 +30,7 @@ from . import quiet_stdout
 from . import urdf_gen
 from .actuators import ActuatorParams, Actuators
 from .profiles import Condition
-from .sensors import SensorModel, fsr_split
+from .sensors import SensorModel, fsr_box, fsr_split
 from .world import CHEST_OFFSET, World
 
 PHYSICS_STEP = 0.005
@@ -64,9 +64,12 @@ class Simulator:
         self.substeps = int(round(FRAME_SECONDS / self.cfg.physics_step))
         if self.substeps < 1 or abs(self.substeps * self.cfg.physics_step - FRAME_SECONDS) > 1e-9:
             raise ValueError(f"physics step {self.cfg.physics_step} s must divide the 10 ms frame")
+        # deterministicOverlappingPairs=0: Bullet need not sort the pair cache every step (4 % of a
+        # step); one process building one world by the same calls gets the same pair order, and the
+        # tests check that the same seed gives bit-identical frames, also across processes.
         c.setPhysicsEngineParameter(fixedTimeStep=self.cfg.physics_step, numSubSteps=0,
                                     numSolverIterations=self.cfg.solver_iterations,
-                                    deterministicOverlappingPairs=1)
+                                    deterministicOverlappingPairs=0)
         self.frame = 0
         self.time = 0.0
         self._build_world()
@@ -81,7 +84,7 @@ class Simulator:
         self._prev_imu_velocity: np.ndarray | None = None
         self._state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._contacts: list | None = None
-        self._imu_local = np.array(F.figures()["sensors"]["imu"]["accelerometer_xyz"])
+        self._imu_local = tuple(float(x) for x in F.figures()["sensors"]["imu"]["accelerometer_xyz"])
         self.last_frame: SensorFrame | None = None
         self.physics_seconds = 0.0  # wall time spent stepping (for the real-time factor)
 
@@ -163,7 +166,7 @@ class Simulator:
         self.masses = np.array([c.getDynamicsInfo(self.robot, j)[0] for j in range(-1, n)])
         self.total_mass = float(self.masses.sum())
         fsr = F.figures()["sensors"]["fsr"]
-        self.fsr_xy = {side: np.array([fsr[side][k] for k in ("FL", "FR", "RL", "RR")]) for side in ("left", "right")}
+        self.fsr_xy = {side: fsr_box(np.array([fsr[side][k] for k in ("FL", "FR", "RL", "RR")])) for side in ("left", "right")}
         self.foot_links = {"left": self.link_index["l_ankle"], "right": self.link_index["r_ankle"]}
         self.sole_z = -F.figures()["kinematic_lengths"]["FootHeight"]
 
@@ -174,6 +177,7 @@ class Simulator:
         self.gravity = self.cfg.world.gravity(head_heading)
         self.client.setGravity(*self.gravity.tolist())
         self.up = -self.gravity / np.linalg.norm(self.gravity)
+        self._gravity_xyz = tuple(float(g) for g in self.gravity)
 
     def torso_pose(self) -> tuple[np.ndarray, np.ndarray]:
         """Torso link frame origin and quaternion in the world."""
@@ -228,27 +232,28 @@ class Simulator:
     def step(self, request: JointRequest) -> SensorFrame:
         """One 10 ms frame: the servo law is re-evaluated in every physics substep."""
         t0 = _time.perf_counter()
-        c = self.client
-        self.act.command(request.angles, request.stiffness)
-        self.act.begin_frame()
+        act = self.act
+        act.command(request.angles, request.stiffness)
+        act.begin_frame()
         self.sensors.begin_frame()
         if self._state is None:
             self._state = self.joint_states()
         q, qd, applied = self._state
-        tau_sum = np.zeros(N_MOTORS)
+        robot, ids, set_motors, step_physics = self.robot, self.motor_ids, self._set_motors, self._step_physics
+        pushes = self.cfg.world.pushes
+        tau_sum = None
         for k in range(self.substeps):
-            v, cap = self.act.substep(q, qd, applied)
-            self._set_motors(self.robot, self.motor_ids, pb.VELOCITY_CONTROL,
-                             targetVelocities=v.tolist(), forces=cap.tolist())
-            if self.cfg.world.pushes:
+            v, cap = act.substep(q, qd, applied)
+            set_motors(robot, ids, pb.VELOCITY_CONTROL, targetVelocities=v.tolist(), forces=cap.tolist())
+            if pushes:
                 self._apply_pushes(self.time + k * self.cfg.physics_step)
-            self._step_physics()
+            step_physics()
             q, qd, applied = self.joint_states()
-            tau_sum += applied
+            tau_sum = applied if tau_sum is None else tau_sum + applied
         self._state = (q, qd, applied)
         self._contacts = None
         torque = tau_sum / self.substeps
-        self.act.end_frame(torque)
+        act.end_frame(torque)
         self.frame += 1
         self.time = self.frame * FRAME_SECONDS
         frame = self._measure(q, torque)
@@ -271,31 +276,43 @@ class Simulator:
                 point = pos + R @ CHEST_OFFSET
                 self.client.applyExternalForce(self.robot, -1, force.tolist(), point.tolist(), pb.WORLD_FRAME)
 
-    def _imu_kinematics(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(angular velocity in the torso frame, IMU point velocity in the world, torso rotation)."""
-        v_com, w = self._get_base_velocity(self.robot)
+    def _imu_kinematics(self) -> tuple[tuple, tuple, tuple]:
+        """(angular velocity in the torso frame, IMU point velocity in the world, torso rotation as a
+        row-major 9-tuple). Plain floats: this runs every frame and numpy's per-call cost dominates
+        for 3-vectors."""
+        v_com, (wx, wy, wz) = self._get_base_velocity(self.robot)
         com_pos, orn = self._get_base_pose(self.robot)
         pos, quat = pb.multiplyTransforms(com_pos, orn, *self._base_local_inv)
-        R = _quat_matrix(quat)
-        r = np.array(pos) + R @ self._imu_local - np.array(com_pos)
-        wx, wy, wz = w
-        v_imu = np.array([v_com[0] + wy * r[2] - wz * r[1], v_com[1] + wz * r[0] - wx * r[2],
-                          v_com[2] + wx * r[1] - wy * r[0]])
-        return R.T @ np.array(w), v_imu, R
+        R = pb.getMatrixFromQuaternion(quat)
+        ix, iy, iz = self._imu_local
+        rx = pos[0] + R[0] * ix + R[1] * iy + R[2] * iz - com_pos[0]
+        ry = pos[1] + R[3] * ix + R[4] * iy + R[5] * iz - com_pos[1]
+        rz = pos[2] + R[6] * ix + R[7] * iy + R[8] * iz - com_pos[2]
+        v_imu = (v_com[0] + wy * rz - wz * ry, v_com[1] + wz * rx - wx * rz, v_com[2] + wx * ry - wy * rx)
+        omega = (R[0] * wx + R[3] * wy + R[6] * wz, R[1] * wx + R[4] * wy + R[7] * wz,
+                 R[2] * wx + R[5] * wy + R[8] * wz)
+        return omega, v_imu, R
 
-    def specific_force(self, v_imu: np.ndarray, R: np.ndarray) -> np.ndarray:
-        if self._prev_imu_velocity is None:
-            a = np.zeros(3)
-        else:
-            a = (v_imu - self._prev_imu_velocity) / FRAME_SECONDS
+    def specific_force(self, v_imu: tuple, R: tuple) -> tuple[float, float, float]:
+        """What an accelerometer at the IMU reads, in the torso frame: R^T (a - g)."""
+        prev = self._prev_imu_velocity
         self._prev_imu_velocity = v_imu
-        return R.T @ (a - self.gravity)
+        gx, gy, gz = self._gravity_xyz
+        if prev is None:
+            ax, ay, az = -gx, -gy, -gz
+        else:
+            inv = 1.0 / FRAME_SECONDS
+            ax = (v_imu[0] - prev[0]) * inv - gx
+            ay = (v_imu[1] - prev[1]) * inv - gy
+            az = (v_imu[2] - prev[2]) * inv - gz
+        return (R[0] * ax + R[3] * ay + R[6] * az, R[1] * ax + R[4] * ay + R[7] * az,
+                R[2] * ax + R[5] * ay + R[8] * az)
 
     def reset_imu(self) -> None:
         """Start the IMU filter at rest from the current state (after posing/settling)."""
         _, v_imu, R = self._imu_kinematics()
-        self._prev_imu_velocity = v_imu
-        self.sensors.reset_fusion(R.T @ (-self.gravity))
+        self._prev_imu_velocity = None
+        self.sensors.reset_fusion(self.specific_force(v_imu, R))
 
     def ground_contacts(self) -> list:
         """Contact points between the robot and the ground (floor, step), once per frame."""
@@ -305,6 +322,7 @@ class Simulator:
         return self._contacts
 
     def _foot_forces(self) -> dict[str, np.ndarray]:
+        """4 FSR forces per foot from the sole's ground contacts (points in the foot frame)."""
         contacts = self.ground_contacts()
         out = {}
         for side, link in self.foot_links.items():
@@ -312,10 +330,11 @@ class Simulator:
             mine = [cp for cp in contacts if cp[3] == link]
             if mine:
                 st = self._get_link_state(self.robot, link)
-                R = _quat_matrix(st[5])
-                origin = np.array(st[4])
+                R = pb.getMatrixFromQuaternion(st[5])
+                ox, oy, oz = st[4]
                 for cp in mine:
-                    pts.append((R.T @ (np.array(cp[5]) - origin), cp[9]))
+                    dx, dy, dz = cp[5][0] - ox, cp[5][1] - oy, cp[5][2] - oz
+                    pts.append(((R[0] * dx + R[3] * dy + R[6] * dz, R[1] * dx + R[4] * dy + R[7] * dz), cp[9]))
             out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_xy[side]))
         return out
 
