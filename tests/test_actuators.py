@@ -28,6 +28,20 @@ def test_low_stiffness_sags_under_a_load_held_at_full_stiffness(rig):
     assert weak > 30.0, f"at stiffness 0.2 the arm should sag a lot, sagged {weak:.2f} deg"
 
 
+def test_torque_reading_is_the_static_gravity_torque(rig):
+    """The current-based torque estimate of a joint holding the arm out equals m g r of the arm."""
+    sim = rig(Condition(play=np.zeros(N_MOTORS)))
+    f = run(sim, ARM_FORWARD, _stiff(1.0), 150)[-1]
+    c = sim.client
+    axis_x = c.getLinkState(sim.robot, sim.joint_index["LShoulderPitch"])[4][0]
+    gravity_torque = 0.0
+    for name in ("LShoulder", "LBicep", "LElbow", "LForeArm", "l_wrist", "l_gripper"):
+        link = sim.link_index[name]
+        gravity_torque += c.getDynamicsInfo(sim.robot, link)[0] * 9.81 * (c.getLinkState(sim.robot, link)[0][0] - axis_x)
+    assert gravity_torque > 0.3  # the arm really is loaded
+    assert -f.torque[SP] == pytest.approx(gravity_torque, rel=0.02)
+
+
 @pytest.mark.parametrize("extra", [0, 2])
 def test_measured_delay_equals_configured(rig, extra):
     cond = Condition(play=np.zeros(N_MOTORS), extra_delay_frames=extra)
