@@ -30,8 +30,16 @@ def _pin_one_core() -> int | None:
         return None
 
 
-def _getup_lockstep(scenario: str, seed: int, seconds: float) -> tuple[float, float, list[float]]:
-    """Simulator and controller in lockstep for a get-up: (sim seconds of stepping, loop seconds, frame ms)."""
+def _hyp_gap_deg(sim) -> float:
+    """|LHipYawPitch - RHipYawPitch| [deg]: the two joints are one motor, the gear constraint's residual."""
+    a, b = sim.client.getJointStates(sim.robot, [sim.joint_index["LHipYawPitch"], sim.rhyp])
+    return abs(float(np.degrees(a[0] - b[0])))
+
+
+def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None = None
+                    ) -> tuple[float, float, list[float]]:
+    """Simulator and controller in lockstep for a get-up: (sim seconds of stepping, loop seconds, frame ms).
+    With `gaps`, also records the HipYawPitch gear residual per frame (outside the timed step)."""
     from getup_core.messages import JointRequest
     from services.runner import load_engine
     from services.sim import scenarios as S
@@ -50,6 +58,8 @@ def _getup_lockstep(scenario: str, seed: int, seconds: float) -> tuple[float, fl
             d = time.perf_counter() - a
             step_s += d
             ms.append(d * 1e3)
+            if gaps is not None:
+                gaps.append(_hyp_gap_deg(sim))
         return step_s, time.perf_counter() - t0, ms
     finally:
         sim.close()
@@ -81,7 +91,8 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5) -> dict:
     """One robot, in lockstep, on one core. Two workloads, each repeated (this VM's neighbours make
     single runs swing by +-30 %): get-ups (back and front, the controller in the loop; the figure
     is the simulator's own stepping, the loop figure adds the controller) and a fallen robot that
-    holds its stand pose while lying (the worst case for contacts)."""
+    holds its stand pose while lying (the worst case for contacts). The get-ups are then rerun untimed
+    to measure the HipYawPitch gear residual."""
     from services.sim.simulator import PHYSICS_STEP, SOLVER_ITERATIONS
 
     core = _pin_one_core()
@@ -101,6 +112,11 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5) -> dict:
                      "real_time_factor_runs": [round(x, 2) for x in sim_rtf],
                      "loop_real_time_factor_median": round(float(np.median(loop_rtf)), 2),
                      "frame_step_ms": _pct(ms)}
+    gaps: list[float] = []
+    for r in range(repeats):
+        for sc in ("back", "front"):
+            _getup_lockstep(sc, r, seconds, gaps)
+    out["getup"]["hip_yaw_pitch_gap_deg"] = _pct(gaps, (50, 95))
     return out
 
 
