@@ -128,7 +128,7 @@ keyframes:
     right_leg: [null, 0.0, -65.0, 57.0, 53.4, 0.0]
     'off': [RShoulderPitch, RShoulderRoll, RElbowYaw, RElbowRoll, RWristYaw, RHand]
     abort:
-      pitch: [-95.0, 10.0]
+      pitch: [-110.0, 10.0]
       roll: [-90.0, 90.0]
     wait:
       until: {var: torso_pitch, min: -70.0}
@@ -157,7 +157,7 @@ keyframes:
       right_leg: [null, -15.0, -65.0, 57.0, 53.4, 0.0]
       'off': [LShoulderPitch, LShoulderRoll, LElbowYaw, LElbowRoll, LWristYaw, LHand]
       abort:
-        pitch: [-95.0, 10.0]
+        pitch: [-110.0, 10.0]
         roll: [-90.0, 90.0]
       wait:
         until: {var: torso_pitch, min: -70.0}
@@ -175,6 +175,8 @@ keyframes:
       pitch: [-180.0, 10.0]
       roll: [-90.0, 90.0]
   - name: ArmPushing_13
+    # abort pitch -110 (was -95) in all ArmPushing keyframes: with a 2 ms step or a converged
+    # solver the trunk tips 1-9 deg further back here and still gets up (README "Solver convergence")
     duration: 0.3
     head: [0.0, 29.5]
     left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
@@ -182,7 +184,7 @@ keyframes:
     left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
     right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
     abort:
-      pitch: [-95.0, 10.0]
+      pitch: [-110.0, 10.0]
       roll: [-90.0, 90.0]
     wait:
       until: {var: torso_pitch, min: -70.0}

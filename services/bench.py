@@ -30,25 +30,40 @@ def _pin_one_core() -> int | None:
         return None
 
 
+class _Gaps(list):
+    """Gear residuals per frame, and the Bullet time of the same frames."""
+
+    physics_s = 0.0
+
+
 def _hyp_gap_deg(sim) -> float:
     """|LHipYawPitch - RHipYawPitch| [deg]: the two joints are one motor, the gear constraint's residual."""
     a, b = sim.client.getJointStates(sim.robot, [sim.joint_index["LHipYawPitch"], sim.rhyp])
     return abs(float(np.degrees(a[0] - b[0])))
 
 
-def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None = None
+def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None = None, solver=None
                     ) -> tuple[float, float, list[float]]:
     """Simulator and controller in lockstep for a get-up: (sim seconds of stepping, loop seconds, frame ms).
-    With `gaps`, also records the HipYawPitch gear residual per frame (outside the timed step)."""
+    With `gaps` (the untimed rerun), also records the HipYawPitch gear residual per frame and the
+    seconds spent in Bullet's stepSimulation (appended to gaps' companion list `gaps.physics`)."""
     from getup_core.messages import JointRequest
     from services.runner import load_engine
     from services.sim import scenarios as S
     from services.sim.factory import TrialSpec, build
 
     engine = load_engine()
-    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed))
+    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed, solver=solver))
     try:
         f = sim.step(JointRequest(start.pose, S.get(scenario).hold))
+        if gaps is not None:
+            bullet = sim._step_physics
+
+            def timed_physics():
+                t = time.perf_counter()
+                bullet()
+                gaps.physics_s += time.perf_counter() - t
+            sim._step_physics = timed_physics
         step_s, ms = 0.0, []
         t0 = time.perf_counter()
         for _ in range(int(round(seconds / 0.01))):
@@ -65,14 +80,14 @@ def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None 
         sim.close()
 
 
-def _lying_held(scenario: str, seed: int, seconds: float) -> tuple[float, float, list[float]]:
+def _lying_held(scenario: str, seed: int, seconds: float, solver=None) -> tuple[float, float, list[float]]:
     """A standing robot pushed over that keeps holding its stand pose while lying (worst case:
     every joint pressed against the floor, many contacts)."""
     from getup_core.messages import JointRequest
     from services.sim import scenarios as S
     from services.sim.factory import TrialSpec, build
 
-    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed))
+    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed, solver=solver))
     try:
         req = JointRequest(start.pose, S.get(scenario).hold)
         ms = []
@@ -87,23 +102,25 @@ def _lying_held(scenario: str, seed: int, seconds: float) -> tuple[float, float,
         sim.close()
 
 
-def bench_sim(seconds: float = 6.0, repeats: int = 5) -> dict:
+def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | None = None) -> dict:
     """One robot, in lockstep, on one core. Two workloads, each repeated (this VM's neighbours make
     single runs swing by +-30 %): get-ups (back and front, the controller in the loop; the figure
     is the simulator's own stepping, the loop figure adds the controller) and a fallen robot that
     holds its stand pose while lying (the worst case for contacts). The get-ups are then rerun untimed
     to measure the HipYawPitch gear residual."""
-    from services.sim.simulator import PHYSICS_STEP, SOLVER_ITERATIONS
+    from services.sim.simulator import PHYSICS_STEP, SOLVER_INNER_ITERATIONS, SOLVER_ITERATIONS
+
+    iterations, inner = solver or (SOLVER_ITERATIONS, SOLVER_INNER_ITERATIONS)
 
     core = _pin_one_core()
     out = {"benchmark": "sim", "runs_per_workload": repeats, "simulated_seconds_per_run": seconds,
-           "pinned_core": core, "physics_step_s": PHYSICS_STEP, "solver_iterations": SOLVER_ITERATIONS,
+           "pinned_core": core, "physics_step_s": PHYSICS_STEP, "solver_iterations": iterations, "solver_inner_iterations": inner,
            "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine()}
     for name, fn, scenarios in (("getup", _getup_lockstep, ("back", "front")), ("lying_held", _lying_held, ("fall-front",))):
         sim_rtf, loop_rtf, ms = [], [], []
         for r in range(repeats):
             for sc in scenarios:
-                step_s, loop_s, m = fn(sc, r, seconds)
+                step_s, loop_s, m = fn(sc, r, seconds, solver=solver)
                 sim_rtf.append(seconds / step_s)
                 loop_rtf.append(seconds / loop_s)
                 ms += m
@@ -112,11 +129,13 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5) -> dict:
                      "real_time_factor_runs": [round(x, 2) for x in sim_rtf],
                      "loop_real_time_factor_median": round(float(np.median(loop_rtf)), 2),
                      "frame_step_ms": _pct(ms)}
-    gaps: list[float] = []
+    gaps = _Gaps()
+    step_total = 0.0
     for r in range(repeats):
         for sc in ("back", "front"):
-            _getup_lockstep(sc, r, seconds, gaps)
+            step_total += _getup_lockstep(sc, r, seconds, gaps, solver=solver)[0]
     out["getup"]["hip_yaw_pitch_gap_deg"] = _pct(gaps, (50, 95))
+    out["getup"]["physics_share_of_step"] = round(gaps.physics_s / step_total, 3)
     return out
 
 

@@ -29,6 +29,41 @@ def _common_world(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--push", action="append", default=[], metavar="TIME:SIDE",
                     help="the thesis's 520 g bottle hits the torso at TIME s from the front or the back")
     ap.add_argument("--json", default=None, metavar="FILE")
+    _solver_arg(ap)
+
+
+def _solver_arg(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]",
+                    help="override Bullet's solver iterations (and non-contact inner iterations), "
+                         "to check that an outcome does not depend on the solver's convergence")
+    ap.add_argument("--physics-step", type=float, default=None, metavar="SECONDS",
+                    help="override the physics step (0.001, 0.002, 0.0025, 0.005 or 0.01), "
+                         "to check that an outcome does not depend on it")
+
+
+PHYSICS_STEPS = (0.001, 0.002, 0.0025, 0.005, 0.01)
+
+
+def _physics_step(value: float | None) -> float | None:
+    if value is None:
+        return None
+    if not any(abs(value - s) < 1e-12 for s in PHYSICS_STEPS):
+        raise UsageError(f"--physics-step {value}: choose one of {', '.join(str(s) for s in PHYSICS_STEPS)} "
+                         "(it must divide the 10 ms frame)")
+    return value
+
+
+def _solver(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
+    parts = str(text).split(",")
+    try:
+        it, inner = (int(parts[0]), int(parts[1]) if len(parts) > 1 else 1)
+    except (ValueError, IndexError):
+        raise UsageError(f"--solver {text!r}: expected ITERATIONS or ITERATIONS,INNER (integers)") from None
+    if len(parts) > 2 or not (1 <= it <= 500 and 1 <= inner <= 20):
+        raise UsageError(f"--solver {text!r}: iterations must be 1..500 and inner iterations 1..20")
+    return it, inner
 
 
 def _pushes(items) -> tuple:
@@ -47,7 +82,8 @@ def _spec(args):
 
     spec = TrialSpec(scenario=args.scenario, seed=args.seed, profile=args.randomize, slope_deg=args.slope_deg,
                      slope_dir=args.slope_dir, friction=args.friction, step_height=args.step_height,
-                     pushes=_pushes(args.push))
+                     pushes=_pushes(args.push), solver=_solver(args.solver),
+                     physics_step=_physics_step(args.physics_step))
     try:
         spec.validate()
     except ValueError as e:
@@ -206,7 +242,8 @@ def cmd_table(args) -> int:
         if s not in ALL:
             raise UsageError(f"unknown scenario {s!r}")
     _motions_ok()
-    print(table(args.trials, args.seed, args.randomize, args.workers, args.out, scen, _ablate(args)), end="")
+    print(table(args.trials, args.seed, args.randomize, args.workers, args.out, scen, _ablate(args),
+                _solver(args.solver), _physics_step(args.physics_step)), end="")
     return 0
 
 
@@ -214,7 +251,7 @@ def cmd_bench(args) -> int:
     from services import bench
 
     if args.what == "sim":
-        out = bench.bench_sim(seconds=args.seconds)
+        out = bench.bench_sim(seconds=args.seconds, solver=_solver(args.solver))
     elif args.what == "physics":
         out = bench.bench_physics()
     elif args.what == "controller":
@@ -266,6 +303,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenarios", default=None, help="comma-separated subset")
     p.add_argument("--ablate", action="append", default=[])
     p.add_argument("--out", default="results")
+    _solver_arg(p)
     p.set_defaults(fn=cmd_table)
 
     p = sub.add_parser("motions", help="check motion files, or print their JSON Schema")
@@ -278,6 +316,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("what", choices=["sim", "physics", "controller"])
     p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim)")
     p.add_argument("--json", default=None, metavar="FILE")
+    p.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]", help="(sim) other solver settings")
     p.set_defaults(fn=cmd_bench)
 
     p = sub.add_parser("demo", help="the main job on an embedded default (what `make demo` runs)")

@@ -127,6 +127,8 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
         result = {
             "scenario": spec.scenario, "seed": spec.seed, "randomize": spec.profile,
             "slope_deg": cond.slope_deg, "friction": cond.friction, "ablate": list(ablate),
+            "solver": [sim.cfg.solver_iterations, sim.cfg.solver_inner_iterations],
+            "physics_step_s": sim.cfg.physics_step,
             "success": success,
             "attempts": max(1, engine.status.attempt) if t_first is not None else 0,
             "time_to_start_s": None if (t_first is None or t_rest is None) else round(max(0.0, t_first - t_rest), 3),

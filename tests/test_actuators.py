@@ -136,3 +136,36 @@ def test_defective_sensor_freezes_the_reading(rig):
     true = sim.true_joint_angles()[INDEX["LElbowRoll"]]
     assert math.degrees(true) == pytest.approx(-60, abs=3)
     assert abs(math.degrees(frames[-1].q[INDEX["LElbowRoll"]] - frames[0].q[INDEX["LElbowRoll"]])) < 0.01
+
+
+def _law(play_deg: float):
+    """The actuator law alone (no physics): every joint with `play_deg` of play, target 0, stiffness 1."""
+    from services.sim.actuators import ActuatorParams, Actuators
+
+    act = Actuators(ActuatorParams.nominal(), Condition(play=np.full(N_MOTORS, math.radians(play_deg))))
+    act.reset_hold(np.zeros(N_MOTORS), np.ones(N_MOTORS))
+    act.begin_frame()
+    return act
+
+
+def test_dead_band_is_free_inside_and_engaged_at_the_edge_under_an_outward_load():
+    act = _law(2.0)
+    half = math.radians(1.0)
+    t = act._target  # the request clipped to each joint's limits
+    q = t - 0.5 * half  # inside the band
+    zero = np.zeros(N_MOTORS)
+    v, cap = act.substep(q, zero, zero)
+    assert np.all(v == 0.0) and np.allclose(cap, act.p.friction)  # free: gear friction only
+    # at the edge (the link sagged onto it), the motor pushed towards the target last substep:
+    # the load pushes outward, the gear is in contact and the servo holds it there
+    q_edge = t - 0.95 * half
+    pushing_in = np.full(N_MOTORS, 0.1)  # motor torque towards the target (+)
+    v, cap = act.substep(q_edge, zero, pushing_in)
+    assert np.all(cap > act.p.friction * 10)
+    # the same place with the load reversed (the motor pulled outward): free again, so the link
+    # can move back into the band instead of being held at the edge
+    v, cap = act.substep(q_edge, zero, -pushing_in)
+    assert np.all(v == 0.0) and np.allclose(cap, act.p.friction)
+    # outside the band: driven back to the near edge
+    v, cap = act.substep(t - 2 * half, zero, zero)
+    assert np.all(v > 0.0)

@@ -61,6 +61,9 @@ def test_motions_check_ok_and_bad_file(tmp_path):
     (["run", "--scenario", "back", "--ablate", "magic"], "--ablate 'magic'"),
     (["evaluate", "--scenario", "back", "--trials", "0"], "--trials 0"),
     (["table", "--scenarios", "front,nowhere", "--trials", "1"], "unknown scenario 'nowhere'"),
+    (["evaluate", "--scenario", "back", "--trials", "1", "--solver", "0,3"], "--solver '0,3'"),
+    (["table", "--trials", "1", "--solver", "many"], "--solver 'many'"),
+    (["evaluate", "--scenario", "back", "--trials", "1", "--physics-step", "0.003"], "--physics-step 0.003"),
 ])
 def test_getup_commands_reject_bad_input(argv, needle):
     assert_one_line_error(argv, needle)

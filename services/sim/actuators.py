@@ -42,6 +42,7 @@ HEAT_RATE = 50.0 / 600.0  # K/s at continuous torque
 COOL_TIME = 600.0  # s
 HEAT_LIMIT_TABLE = ((70.0, 1.0), (90.0, 0.7), (110.0, 0.5), (120.0, 0.0))  # (deg C, max stiffness)
 
+EDGE_BAND = 0.2  # within this fraction of the half play from the edge, a loaded link counts as at the edge
 FRICTION_FRACTION_OF_STALL = 0.03  # gear friction, as a fraction of the derived stall torque
 DEFAULT_SERVO_LAG = 0.015  # s, for joints without a PT2 fit (head, arms)
 MIN_SERVO_LAG = 0.010  # never faster than the 10 ms physics step can integrate
@@ -153,7 +154,11 @@ class Actuators:
         v_des = (err - np.sign(err) * self._half) * self._inv_tau  # towards the near edge of the dead band
         np.minimum(np.maximum(v_des, self._neg_vlim, out=v_des), p.velocity_limit, out=v_des)
         # Inside the dead band, or unpowered, the link is held by gear friction only.
-        free = (np.abs(err) <= self._half) | self._unpowered
+        dist = np.abs(err)
+        # At the edge of the dead band with the load pushing the link out of it (the motor pushed
+        # towards the target last) the gear is in contact: engaged, not free.
+        held = (dist >= self._half * (1.0 - EDGE_BAND)) & (load * err > 0.0)
+        free = ((dist <= self._half) & ~held) | self._unpowered
         v_des[free] = 0.0
         droop = np.where(v_des * qd > 0.0, np.maximum(1.0 - np.abs(qd) * self._inv_no_load, 0.0), 1.0)
         cap = np.maximum(self._tau0 * droop, p.friction)

@@ -31,6 +31,7 @@ class TrialSpec:
     sensor_noise: bool = True
     physics_step: float | None = None
     pushes: tuple = ()  # (time [s], 'front' | 'back'): the thesis's bottle hitting the torso
+    solver: tuple[int, int] | None = None  # (solver iterations, non-contact inner iterations) override
 
     def validate(self) -> None:
         S.get(self.scenario)
@@ -42,6 +43,10 @@ class TrialSpec:
             raise ValueError(f"--friction {self.friction}: friction must be a non-negative number")
         if isinstance(self.slope_dir, str) and self.slope_dir not in ("downhill", "uphill"):
             raise ValueError(f"--slope-dir {self.slope_dir!r}: choose downhill or uphill")
+        if self.solver is not None:
+            it, inner = self.solver
+            if not (1 <= it <= 500 and 1 <= inner <= 20):
+                raise ValueError(f"--solver {it},{inner}: iterations must be 1..500 and inner iterations 1..20")
         for t, side in self.pushes:
             if side not in ("front", "back") or not (math.isfinite(t) and t >= 0):
                 raise ValueError(f"--push {t}:{side}: expected TIME:front or TIME:back with TIME >= 0")
@@ -79,6 +84,8 @@ def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
     cfg = SimConfig(condition=cond, world=world, seed=spec.seed, sensor_noise=spec.sensor_noise)
     if spec.physics_step is not None:
         cfg.physics_step = spec.physics_step
+    if spec.solver is not None:
+        cfg.solver_iterations, cfg.solver_inner_iterations = (int(x) for x in spec.solver)
     sim = Simulator(cfg, rng=rng_noise)
     start = S.setup(sim, S.get(spec.scenario), rng_start)
     return sim, start, cond

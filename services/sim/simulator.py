@@ -4,10 +4,10 @@
 the actuator law applied in each), and returns the SensorFrame the robot measured. The
 ground truth (`ground_truth()`) is for evaluation only; the controller never sees it.
 
-Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 20
-solver iterations. The feasibility runs saw no difference in get-up outcome between 1, 2 and
-5 ms; the contact-sensitive checks in tests (scenarios settle to their orientations, standing
-holds still) pass at 5 ms, and it is what makes >= 15x real time possible on one core.
+Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 15
+solver iterations with 2 inner sweeps over the non-contact constraints (motors, the HipYawPitch
+gear, joint limits), which keeps the gear within about 1 deg and the contacts quiet. The solver
+is not converged: `--solver` reruns any trial with other settings (README "Solver convergence").
 """
 from __future__ import annotations
 
@@ -34,7 +34,8 @@ from .sensors import SensorModel, fsr_box, fsr_split
 from .world import CHEST_OFFSET, World
 
 PHYSICS_STEP = 0.005
-SOLVER_ITERATIONS = 20
+SOLVER_ITERATIONS = 15
+SOLVER_INNER_ITERATIONS = 2  # Bullet's numNonContactInnerIterations: extra sweeps over motors, gear, limits
 
 
 @dataclass
@@ -45,6 +46,7 @@ class SimConfig:
     sensor_noise: bool = True
     physics_step: float = PHYSICS_STEP
     solver_iterations: int = SOLVER_ITERATIONS
+    solver_inner_iterations: int = SOLVER_INNER_ITERATIONS
 
 
 def _quat_matrix(q) -> np.ndarray:
@@ -69,6 +71,7 @@ class Simulator:
         # tests check that the same seed gives bit-identical frames, also across processes.
         c.setPhysicsEngineParameter(fixedTimeStep=self.cfg.physics_step, numSubSteps=0,
                                     numSolverIterations=self.cfg.solver_iterations,
+                                    numNonContactInnerIterations=self.cfg.solver_inner_iterations,
                                     deterministicOverlappingPairs=0)
         self.frame = 0
         self.time = 0.0
