@@ -11,7 +11,9 @@ Per joint (25 motors, vectorised), every physics substep:
    drives in the direction of motion (a DC motor's torque/speed line; full torque to brake).
 4. **Play.** A dead band of width `play` around the target: inside it the link is free except for
    gear friction; outside it the servo pulls the link to the near edge, so a loaded joint
-   settles half the play short, on the side of the load.
+   settles half the play short, on the side of the load. At the edge, while the load pushes the
+   link outward (the motor last pushed towards the target), the gear is in contact and the servo
+   holds it; deciding by position alone made loaded joints cycle between free and engaged.
 5. **Friction.** Gear friction holds an unpowered joint (stiffness 0 or inside the dead band).
 6. **Heat.** Temperature rises with (torque / continuous torque)^2 and cools towards ambient;
    the available stiffness falls from 70 C (the NAO firmware's "hot" status), by 30 % at 90 C
@@ -153,10 +155,9 @@ class Actuators:
         err = self._target - q
         v_des = (err - np.sign(err) * self._half) * self._inv_tau  # towards the near edge of the dead band
         np.minimum(np.maximum(v_des, self._neg_vlim, out=v_des), p.velocity_limit, out=v_des)
-        # Inside the dead band, or unpowered, the link is held by gear friction only.
+        # Free (held by gear friction only): unpowered, or inside the dead band unless at its edge
+        # with the load pushing the link out of it (the motor pushed towards the target last).
         dist = np.abs(err)
-        # At the edge of the dead band with the load pushing the link out of it (the motor pushed
-        # towards the target last) the gear is in contact: engaged, not free.
         held = (dist >= self._half * (1.0 - EDGE_BAND)) & (load * err > 0.0)
         free = ((dist <= self._half) & ~held) | self._unpowered
         v_des[free] = 0.0

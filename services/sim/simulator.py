@@ -53,6 +53,13 @@ def _quat_matrix(q) -> np.ndarray:
     return np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)
 
 
+# Per-frame 3-vector arithmetic in plain floats (numpy's per-call cost dominates at this size);
+# R is a rotation as PyBullet's row-major 9-tuple.
+def _rot_t(R: tuple, x: float, y: float, z: float) -> tuple[float, float, float]:
+    """R^T v."""
+    return (R[0] * x + R[3] * y + R[6] * z, R[1] * x + R[4] * y + R[7] * z, R[2] * x + R[5] * y + R[8] * z)
+
+
 class Simulator:
     """One NAO on a floor. Not thread-safe; one instance per process thread."""
 
@@ -84,7 +91,7 @@ class Simulator:
                                    noise=self.cfg.sensor_noise)
         self.head_heading = 0.0
         self.set_gravity_heading(0.0)
-        self._prev_imu_velocity: np.ndarray | None = None
+        self._prev_imu_velocity: tuple[float, float, float] | None = None
         self._state: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self._contacts: list | None = None
         self._imu_local = tuple(float(x) for x in F.figures()["sensors"]["imu"]["accelerometer_xyz"])
@@ -287,14 +294,12 @@ class Simulator:
         com_pos, orn = self._get_base_pose(self.robot)
         pos, quat = pb.multiplyTransforms(com_pos, orn, *self._base_local_inv)
         R = pb.getMatrixFromQuaternion(quat)
-        ix, iy, iz = self._imu_local
+        ix, iy, iz = self._imu_local  # r: from the base's CoM to the IMU
         rx = pos[0] + R[0] * ix + R[1] * iy + R[2] * iz - com_pos[0]
         ry = pos[1] + R[3] * ix + R[4] * iy + R[5] * iz - com_pos[1]
         rz = pos[2] + R[6] * ix + R[7] * iy + R[8] * iz - com_pos[2]
         v_imu = (v_com[0] + wy * rz - wz * ry, v_com[1] + wz * rx - wx * rz, v_com[2] + wx * ry - wy * rx)
-        omega = (R[0] * wx + R[3] * wy + R[6] * wz, R[1] * wx + R[4] * wy + R[7] * wz,
-                 R[2] * wx + R[5] * wy + R[8] * wz)
-        return omega, v_imu, R
+        return _rot_t(R, wx, wy, wz), v_imu, R
 
     def specific_force(self, v_imu: tuple, R: tuple) -> tuple[float, float, float]:
         """What an accelerometer at the IMU reads, in the torso frame: R^T (a - g)."""
@@ -308,8 +313,7 @@ class Simulator:
             ax = (v_imu[0] - prev[0]) * inv - gx
             ay = (v_imu[1] - prev[1]) * inv - gy
             az = (v_imu[2] - prev[2]) * inv - gz
-        return (R[0] * ax + R[3] * ay + R[6] * az, R[1] * ax + R[4] * ay + R[7] * az,
-                R[2] * ax + R[5] * ay + R[8] * az)
+        return _rot_t(R, ax, ay, az)
 
     def reset_imu(self) -> None:
         """Start the IMU filter at rest from the current state (after posing/settling)."""
@@ -336,8 +340,8 @@ class Simulator:
                 R = pb.getMatrixFromQuaternion(st[5])
                 ox, oy, oz = st[4]
                 for cp in mine:
-                    dx, dy, dz = cp[5][0] - ox, cp[5][1] - oy, cp[5][2] - oz
-                    pts.append(((R[0] * dx + R[3] * dy + R[6] * dz, R[1] * dx + R[4] * dy + R[7] * dz), cp[9]))
+                    x, y, _ = _rot_t(R, cp[5][0] - ox, cp[5][1] - oy, cp[5][2] - oz)
+                    pts.append(((x, y), cp[9]))
             out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_xy[side]))
         return out
 
