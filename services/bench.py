@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import platform
 import time
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,10 +31,13 @@ def _pin_one_core() -> int | None:
         return None
 
 
-class _Gaps(list):
-    """Gear residuals per frame, and the Bullet time of the same frames."""
+@dataclass
+class _Probe:
+    """What the untimed rerun of a get-up records: the gear residual per frame [deg] and the
+    seconds spent inside Bullet's stepSimulation."""
 
-    physics_s = 0.0
+    gaps: list[float] = field(default_factory=list)
+    physics_s: float = 0.0
 
 
 def _hyp_gap_deg(sim) -> float:
@@ -42,11 +46,10 @@ def _hyp_gap_deg(sim) -> float:
     return abs(float(np.degrees(a[0] - b[0])))
 
 
-def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None = None, solver=None
+def _getup_lockstep(scenario: str, seed: int, seconds: float, probe: _Probe | None = None, solver=None
                     ) -> tuple[float, float, list[float]]:
     """Simulator and controller in lockstep for a get-up: (sim seconds of stepping, loop seconds, frame ms).
-    With `gaps` (the untimed rerun), also records the HipYawPitch gear residual per frame and the
-    seconds spent in Bullet's stepSimulation (appended to gaps' companion list `gaps.physics`)."""
+    With `probe` (the untimed rerun), also records the HipYawPitch gear residual and Bullet's share."""
     from getup_core.messages import JointRequest
     from services.runner import load_engine
     from services.sim import scenarios as S
@@ -56,13 +59,13 @@ def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None 
     sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed, solver=solver))
     try:
         f = sim.step(JointRequest(start.pose, S.get(scenario).hold))
-        if gaps is not None:
+        if probe is not None:
             bullet = sim._step_physics
 
             def timed_physics():
                 t = time.perf_counter()
                 bullet()
-                gaps.physics_s += time.perf_counter() - t
+                probe.physics_s += time.perf_counter() - t
             sim._step_physics = timed_physics
         step_s, ms = 0.0, []
         t0 = time.perf_counter()
@@ -73,8 +76,8 @@ def _getup_lockstep(scenario: str, seed: int, seconds: float, gaps: list | None 
             d = time.perf_counter() - a
             step_s += d
             ms.append(d * 1e3)
-            if gaps is not None:
-                gaps.append(_hyp_gap_deg(sim))
+            if probe is not None:
+                probe.gaps.append(_hyp_gap_deg(sim))
         return step_s, time.perf_counter() - t0, ms
     finally:
         sim.close()
@@ -129,13 +132,13 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
                      "real_time_factor_runs": [round(x, 2) for x in sim_rtf],
                      "loop_real_time_factor_median": round(float(np.median(loop_rtf)), 2),
                      "frame_step_ms": _pct(ms)}
-    gaps = _Gaps()
+    probe = _Probe()
     step_total = 0.0
     for r in range(repeats):
         for sc in ("back", "front"):
-            step_total += _getup_lockstep(sc, r, seconds, gaps, solver=solver)[0]
-    out["getup"]["hip_yaw_pitch_gap_deg"] = _pct(gaps, (50, 95))
-    out["getup"]["physics_share_of_step"] = round(gaps.physics_s / step_total, 3)
+            step_total += _getup_lockstep(sc, r, seconds, probe, solver=solver)[0]
+    out["getup"]["hip_yaw_pitch_gap_deg"] = _pct(probe.gaps, (50, 95))
+    out["getup"]["physics_share_of_step"] = round(probe.physics_s / step_total, 3)
     return out
 
 

@@ -54,15 +54,21 @@ def _physics_step(value: float | None) -> float | None:
 
 
 def _solver(text: str | None) -> tuple[int, int] | None:
+    from services.sim.factory import check_solver
+
     if text is None:
         return None
     parts = str(text).split(",")
     try:
-        it, inner = (int(parts[0]), int(parts[1]) if len(parts) > 1 else 1)
-    except (ValueError, IndexError):
+        if len(parts) > 2:
+            raise ValueError
+        it, inner = int(parts[0]), int(parts[1]) if len(parts) > 1 else 1
+    except ValueError:
         raise UsageError(f"--solver {text!r}: expected ITERATIONS or ITERATIONS,INNER (integers)") from None
-    if len(parts) > 2 or not (1 <= it <= 500 and 1 <= inner <= 20):
-        raise UsageError(f"--solver {text!r}: iterations must be 1..500 and inner iterations 1..20")
+    try:
+        check_solver(it, inner)
+    except ValueError as e:
+        raise UsageError(f"--solver {text!r}: {e}") from None
     return it, inner
 
 

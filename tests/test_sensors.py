@@ -7,20 +7,20 @@ from hypothesis import given, strategies as st
 
 from getup_core.imu_fusion import TiltEstimator, angles_from_up
 from getup_core.messages import JointRequest, SensorFrame
-from services.sim.sensors import fsr_split
+from services.sim.sensors import fsr_box, fsr_split
 
 FSR = np.array([[0.07, 0.03], [0.07, -0.023], [-0.03, 0.03], [-0.03, -0.019]])
 
 
 @given(st.floats(-0.1, 0.15), st.floats(-0.05, 0.05), st.floats(0, 50))
 def test_fsr_split_conserves_force(x, y, f):
-    out = np.asarray(fsr_split([(np.array([x, y, 0.0]), f)], FSR))
+    out = np.asarray(fsr_split([((x, y), f)], fsr_box(FSR)))
     assert out.sum() == pytest.approx(f, abs=1e-9)
     assert (out >= -1e-12).all()
 
 
 def test_fsr_corner_loads_one_sensor():
-    out = np.asarray(fsr_split([(np.array([0.07, 0.03, 0.0]), 10.0)], FSR))
+    out = np.asarray(fsr_split([((0.07, 0.03), 10.0)], fsr_box(FSR)))
     assert out[0] == pytest.approx(10.0)
 
 

@@ -19,6 +19,12 @@ from .world import World
 MAX_SLOPE_DEG = 10.0
 
 
+def check_solver(iterations: int, inner: int) -> None:
+    """The solver override's sane range; raises ValueError saying what is wrong (callers name the input)."""
+    if not (1 <= iterations <= 500 and 1 <= inner <= 20):
+        raise ValueError("iterations must be 1..500 and inner iterations 1..20")
+
+
 @dataclass
 class TrialSpec:
     scenario: str = "back"
@@ -44,9 +50,10 @@ class TrialSpec:
         if isinstance(self.slope_dir, str) and self.slope_dir not in ("downhill", "uphill"):
             raise ValueError(f"--slope-dir {self.slope_dir!r}: choose downhill or uphill")
         if self.solver is not None:
-            it, inner = self.solver
-            if not (1 <= it <= 500 and 1 <= inner <= 20):
-                raise ValueError(f"--solver {it},{inner}: iterations must be 1..500 and inner iterations 1..20")
+            try:
+                check_solver(*self.solver)
+            except ValueError as e:
+                raise ValueError(f"--solver {self.solver[0]},{self.solver[1]}: {e}") from None
         for t, side in self.pushes:
             if side not in ("front", "back") or not (math.isfinite(t) and t >= 0):
                 raise ValueError(f"--push {t}:{side}: expected TIME:front or TIME:back with TIME >= 0")

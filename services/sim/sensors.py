@@ -94,15 +94,15 @@ def fsr_box(fsr_xy: np.ndarray) -> tuple[float, float, float, float]:
             0.5 * float(fsr_xy[1, 1] + fsr_xy[3, 1]))
 
 
-def fsr_split(points: list[tuple[tuple[float, float], float]], fsr_xy) -> tuple[float, float, float, float]:
-    """Distribute contact normal forces (point in the foot frame, force) onto 4 FSRs.
-
-    fsr_xy: 4x2 positions (FL, FR, RL, RR), or their `fsr_box`. Bilinear weights over the FSR rectangle, the point
-    clamped into it: a force at a corner loads that sensor only.
+def fsr_split(points: list[tuple[tuple[float, float], float]], box: tuple[float, float, float, float]
+              ) -> tuple[float, float, float, float]:
+    """Distribute contact normal forces (point (x, y) in the foot frame, force) onto the 4 FSRs
+    FL, FR, RL, RR of the rectangle `box` (from `fsr_box`). Bilinear weights over the rectangle,
+    the point clamped into it: a force at a corner loads that sensor only.
     """
     if not points:
         return (0.0, 0.0, 0.0, 0.0)
-    x_front, x_rear, y_left, y_right = fsr_xy if isinstance(fsr_xy, tuple) else fsr_box(fsr_xy)
+    x_front, x_rear, y_left, y_right = box
     fl = fr = rl = rr = 0.0
     for p, f in points:
         a = min(1.0, max(0.0, (p[0] - x_rear) / (x_front - x_rear)))  # 1 = front

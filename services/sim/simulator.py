@@ -176,7 +176,7 @@ class Simulator:
         self.masses = np.array([c.getDynamicsInfo(self.robot, j)[0] for j in range(-1, n)])
         self.total_mass = float(self.masses.sum())
         fsr = F.figures()["sensors"]["fsr"]
-        self.fsr_xy = {side: fsr_box(np.array([fsr[side][k] for k in ("FL", "FR", "RL", "RR")])) for side in ("left", "right")}
+        self.fsr_box = {side: fsr_box(np.array([fsr[side][k] for k in ("FL", "FR", "RL", "RR")])) for side in ("left", "right")}
         self.foot_links = {"left": self.link_index["l_ankle"], "right": self.link_index["r_ankle"]}
         self.sole_z = -F.figures()["kinematic_lengths"]["FootHeight"]
 
@@ -342,7 +342,7 @@ class Simulator:
                 for cp in mine:
                     x, y, _ = _rot_t(R, cp[5][0] - ox, cp[5][1] - oy, cp[5][2] - oz)
                     pts.append(((x, y), cp[9]))
-            out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_xy[side]))
+            out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_box[side]))
         return out
 
     def _measure(self, q_true: np.ndarray, torque: np.ndarray) -> SensorFrame:
