@@ -33,17 +33,14 @@ def _pin_one_core() -> int | None:
 
 @dataclass
 class _Probe:
-    """What the untimed rerun of a get-up records: the gear residual per frame [deg] and the
-    seconds spent inside Bullet's stepSimulation."""
+    """What the untimed rerun of a get-up records: the gear residual per frame [deg], the
+    seconds spent inside Bullet's stepSimulation, and the physics steps run (all, and those the
+    adaptive solver boosted)."""
 
     gaps: list[float] = field(default_factory=list)
     physics_s: float = 0.0
-
-
-def _hyp_gap_deg(sim) -> float:
-    """|LHipYawPitch - RHipYawPitch| [deg]: the two joints are one motor, the gear constraint's residual."""
-    a, b = sim.client.getJointStates(sim.robot, [sim.joint_index["LHipYawPitch"], sim.rhyp])
-    return abs(float(np.degrees(a[0] - b[0])))
+    steps: int = 0
+    boosted: int = 0
 
 
 def _getup_lockstep(scenario: str, seed: int, seconds: float, probe: _Probe | None = None, solver=None
@@ -77,7 +74,10 @@ def _getup_lockstep(scenario: str, seed: int, seconds: float, probe: _Probe | No
             step_s += d
             ms.append(d * 1e3)
             if probe is not None:
-                probe.gaps.append(_hyp_gap_deg(sim))
+                probe.gaps.append(float(np.degrees(sim.gear_residual())))
+        if probe is not None:
+            probe.steps += sim.physics_steps
+            probe.boosted += sim.boosted_steps
         return step_s, time.perf_counter() - t0, ms
     finally:
         sim.close()
@@ -110,14 +110,19 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
     single runs swing by +-30 %): get-ups (back and front, the controller in the loop; the figure
     is the simulator's own stepping, the loop figure adds the controller) and a fallen robot that
     holds its stand pose while lying (the worst case for contacts). The get-ups are then rerun untimed
-    to measure the HipYawPitch gear residual."""
-    from services.sim.simulator import PHYSICS_STEP, SOLVER_INNER_ITERATIONS, SOLVER_ITERATIONS
+    to measure the HipYawPitch gear residual and how often the adaptive solver boosted."""
+    from services.sim import simulator as SIM
 
-    iterations, inner = solver or (SOLVER_ITERATIONS, SOLVER_INNER_ITERATIONS)
+    if solver is None:
+        iterations = SIM.SOLVER_ITERATIONS
+        inner = (f"adaptive: {SIM.SOLVER_INNER_ITERATIONS}, {SIM.BOOST_INNER_ITERATIONS} for {SIM.BOOST_STEPS} steps "
+                 f"after a gear residual over {SIM.GEAR_TOLERANCE_DEG} deg")
+    else:
+        iterations, inner = solver
 
     core = _pin_one_core()
     out = {"benchmark": "sim", "runs_per_workload": repeats, "simulated_seconds_per_run": seconds,
-           "pinned_core": core, "physics_step_s": PHYSICS_STEP, "solver_iterations": iterations, "solver_inner_iterations": inner,
+           "pinned_core": core, "physics_step_s": SIM.PHYSICS_STEP, "solver_iterations": iterations, "solver_inner_iterations": inner,
            "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine()}
     for name, fn, scenarios in (("getup", _getup_lockstep, ("back", "front")), ("lying_held", _lying_held, ("fall-front",))):
         sim_rtf, loop_rtf, ms = [], [], []
@@ -139,6 +144,7 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
             step_total += _getup_lockstep(sc, r, seconds, probe, solver=solver)[0]
     out["getup"]["hip_yaw_pitch_gap_deg"] = _pct(probe.gaps, (50, 95))
     out["getup"]["physics_share_of_step"] = round(probe.physics_s / step_total, 3)
+    out["getup"]["boosted_share_of_physics_steps"] = round(probe.boosted / max(1, probe.steps), 3)
     return out
 
 

@@ -34,7 +34,8 @@ def _common_world(ap: argparse.ArgumentParser) -> None:
 
 def _solver_arg(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]",
-                    help="override Bullet's solver iterations (and non-contact inner iterations), "
+                    help="override Bullet's solver iterations (and fix the non-contact inner iterations; "
+                         "without INNER they adapt to the HipYawPitch gear residual, as by default), "
                          "to check that an outcome does not depend on the solver's convergence")
     ap.add_argument("--physics-step", type=float, default=None, metavar="SECONDS",
                     help="override the physics step (0.001, 0.002, 0.0025, 0.005 or 0.01), "
@@ -53,7 +54,7 @@ def _physics_step(value: float | None) -> float | None:
     return value
 
 
-def _solver(text: str | None) -> tuple[int, int] | None:
+def _solver(text: str | None) -> tuple[int, int | None] | None:
     from services.sim.factory import check_solver
 
     if text is None:
@@ -62,7 +63,7 @@ def _solver(text: str | None) -> tuple[int, int] | None:
     try:
         if len(parts) > 2:
             raise ValueError
-        it, inner = int(parts[0]), int(parts[1]) if len(parts) > 1 else 1
+        it, inner = int(parts[0]), int(parts[1]) if len(parts) > 1 else None
     except ValueError:
         raise UsageError(f"--solver {text!r}: expected ITERATIONS or ITERATIONS,INNER (integers)") from None
     try:

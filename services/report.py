@@ -16,7 +16,7 @@ def _fmt(x):
 
 
 def table(trials: int = 50, seed: int = 1000, profile: str = "none", workers: int = 2, out: str = "results",
-          scenarios=SCENARIOS, ablate: tuple[str, ...] = (), solver: tuple[int, int] | None = None,
+          scenarios=SCENARIOS, ablate: tuple[str, ...] = (), solver: tuple[int, int | None] | None = None,
           physics_step: float | None = None) -> str:
     rows = ["| scenario | successes | 95 % CI | within 2 attempts | time_to_stand p50 / p95 [s] | time_to_start p99 / max [s] | failures |",
             "|---|---|---|---|---|---|---|"]
@@ -25,7 +25,7 @@ def table(trials: int = 50, seed: int = 1000, profile: str = "none", workers: in
         r = evaluate(TrialSpec(scenario=sc, seed=seed, profile=profile, solver=solver, physics_step=physics_step),
                      trials, workers=workers, ablate=ablate)
         tag = (profile + ("-ablate-" + "-".join(ablate) if ablate else "")
-               + (f"-solver-{solver[0]}x{solver[1]}" if solver else "")
+               + (f"-solver-{solver[0]}x{solver[1] or 'adaptive'}" if solver else "")
                + (f"-step-{physics_step * 1000:g}ms" if physics_step else ""))
         Path(out, f"{tag}_{sc}.json").write_text(json.dumps(r, indent=1) + "\n")
         ts, tt = r["time_to_stand_s"], r["time_to_start_s"]

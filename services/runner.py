@@ -127,7 +127,8 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
         result = {
             "scenario": spec.scenario, "seed": spec.seed, "randomize": spec.profile,
             "slope_deg": cond.slope_deg, "friction": cond.friction, "ablate": list(ablate),
-            "solver": [sim.cfg.solver_iterations, sim.cfg.solver_inner_iterations],
+            "solver": [sim.cfg.solver_iterations, sim.cfg.solver_inner_iterations or "adaptive"],
+            "solver_boosted_share": round(sim.boosted_steps / max(1, sim.physics_steps), 3),
             "physics_step_s": sim.cfg.physics_step,
             "success": success,
             "attempts": max(1, engine.status.attempt) if t_first is not None else 0,

@@ -23,13 +23,17 @@ Per joint (25 motors, vectorised), every physics substep:
    threshold), and a defective position sensor (the reading freezes).
 
 The model is plain numpy so it can be tested without PyBullet; `Simulator` feeds it the joint
-states and applies its velocity targets and torque caps with PyBullet's VELOCITY_CONTROL.
+states and applies its velocity targets and torque caps with PyBullet's VELOCITY_CONTROL. The
+per-substep law (steps 2-5 and the stuck joint) is one compiled loop over the joints
+(`servo_law`, numba): it runs twice per frame between Bullet steps, where two dozen numpy calls
+on 25-vectors cost a tenth of the frame.
 """
 from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 
 from getup_core.joints import MOTORS, N_MOTORS
@@ -57,6 +61,62 @@ _HEAT_YS = np.array([1.0] + [s for _, s in HEAT_LIMIT_TABLE])
 def heat_limit(temperature: np.ndarray) -> np.ndarray:
     """Maximum stiffness the firmware allows at a temperature (piecewise linear)."""
     return np.interp(temperature, _HEAT_XS, _HEAT_YS)
+
+
+@numba.njit(cache=True)
+def servo_law(target, q, qd, load, half, edge, inv_tau, vlim, unpowered, tau0, inv_no_load, friction,
+              hold_cap, stuck_torque, may_stick, v_out, cap_out, stuck_out) -> None:
+    """One substep of the servo law, joint by joint: velocity target `v_out` and torque cap
+    `cap_out` for PyBullet's velocity motor, `stuck_out` for the joints stuck under load.
+
+    target: where the link is driven; half: half the play; edge: where the dead band's edge
+    region starts; tau0: torque at zero speed (stiffness x heat x strength x effort).
+    """
+    for i in range(q.shape[0]):
+        err = target[i] - q[i]
+        sign = 1.0 if err > 0.0 else (-1.0 if err < 0.0 else 0.0)
+        v = (err - sign * half[i]) * inv_tau[i]  # towards the near edge of the dead band
+        v = min(max(v, -vlim[i]), vlim[i])
+        # Free (held by gear friction only): unpowered, or inside the dead band unless at its edge
+        # with the load pushing the link out of it (the motor pushed towards the target last).
+        dist = abs(err)
+        held = dist >= edge[i] and load[i] * err > 0.0
+        if (dist <= half[i] and not held) or unpowered[i]:
+            v_out[i] = 0.0
+            cap_out[i] = friction[i]
+        else:
+            # DC motor line: the torque falls with speed while the motor drives along the motion.
+            droop = max(1.0 - abs(qd[i]) * inv_no_load[i], 0.0) if v * qd[i] > 0.0 else 1.0
+            v_out[i] = v
+            cap_out[i] = max(tau0[i] * droop, friction[i])
+        # Stuck under load: the joint holds still (with what torque it has) while the load is high.
+        stuck = may_stick[i] and abs(load[i]) >= stuck_torque[i]
+        stuck_out[i] = stuck
+        if stuck:
+            v_out[i] = 0.0
+            cap_out[i] = hold_cap[i]
+
+
+@numba.njit(cache=True)
+def frame_constants(target, offset, lower, upper, stiffness, strength, effort, friction,
+                    target_out, tau0_out, unpowered_out, hold_cap_out) -> None:
+    """The servo law's per-frame inputs: where each link is driven (the request plus the joint's
+    calibration offset, within the limits), its torque at zero speed, whether it is unpowered, and
+    the torque a stuck joint holds with."""
+    for i in range(target.shape[0]):
+        target_out[i] = min(max(target[i] + offset[i], lower[i]), upper[i])
+        tau0 = stiffness[i] * strength[i] * effort[i]
+        tau0_out[i] = tau0
+        unpowered_out[i] = tau0 <= 1e-9
+        hold_cap_out[i] = max(tau0, friction[i])
+
+
+@numba.njit(cache=True)
+def heat_step(temperature, torque, continuous_torque, dt) -> None:
+    """Advance the joint temperatures in place by `dt` with the mean applied torque (see HEAT_RATE)."""
+    for i in range(temperature.shape[0]):
+        x = torque[i] / continuous_torque[i]
+        temperature[i] += dt * (HEAT_RATE * x * x - (temperature[i] - AMBIENT_C) / COOL_TIME)
 
 
 @dataclass
@@ -108,12 +168,12 @@ class Actuators:
         self.queue: deque[tuple[np.ndarray, np.ndarray]] = deque()
         self.stuck = np.zeros(N_MOTORS, bool)
         self._strength = np.asarray(cond.strength, float)
+        self._offset = np.asarray(cond.offset, float)
         self._half = 0.5 * np.asarray(cond.play, float)
+        self._edge = self._half * (1.0 - EDGE_BAND)
         self._inv_tau = 1.0 / self.tau
         self._inv_no_load = 1.0 / params.no_load_speed
-        self._neg_vlim = -params.velocity_limit
-        self._has_stuck_mask = np.isfinite(self.stuck_torque)
-        self._has_stuck = bool(self._has_stuck_mask.any())
+        self._may_stick = np.isfinite(self.stuck_torque)
         self.reset_hold(np.zeros(N_MOTORS), np.zeros(N_MOTORS))
         self.begin_frame()
 
@@ -140,11 +200,13 @@ class Actuators:
     def begin_frame(self) -> None:
         """Per-frame constants of the servo law (the request in effect changes once a frame)."""
         p = self.p
-        self._target = np.minimum(np.maximum(self.target + self.c.offset, p.lower), p.upper)  # where the link is driven
-        self._stiffness = np.minimum(self.stiffness_req, heat_limit(self.temperature))
-        self._tau0 = self._stiffness * self._strength * p.effort
-        self._unpowered = self._tau0 <= 1e-9
-        self._hold_cap = np.maximum(self._tau0, p.friction)
+        # below the firmware's first threshold the heat limit is 1 (the request is already within [0, 1])
+        cool = self.temperature.max() <= HEAT_LIMIT_TABLE[0][0]
+        self._stiffness = self.stiffness_req.copy() if cool else np.minimum(self.stiffness_req, heat_limit(self.temperature))
+        self._target, self._tau0 = np.empty(N_MOTORS), np.empty(N_MOTORS)
+        self._unpowered, self._hold_cap = np.empty(N_MOTORS, np.bool_), np.empty(N_MOTORS)
+        frame_constants(self.target, self._offset, p.lower, p.upper, self._stiffness, self._strength, p.effort,
+                        p.friction, self._target, self._tau0, self._unpowered, self._hold_cap)
 
     def substep(self, q: np.ndarray, qd: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Velocity targets and torque caps for one physics substep (call begin_frame first).
@@ -152,26 +214,12 @@ class Actuators:
         q, qd: true joint angles and velocities; load: torque the motor applied last substep.
         """
         p = self.p
-        err = self._target - q
-        v_des = (err - np.sign(err) * self._half) * self._inv_tau  # towards the near edge of the dead band
-        np.minimum(np.maximum(v_des, self._neg_vlim, out=v_des), p.velocity_limit, out=v_des)
-        # Free (held by gear friction only): unpowered, or inside the dead band unless at its edge
-        # with the load pushing the link out of it (the motor pushed towards the target last).
-        dist = np.abs(err)
-        held = (dist >= self._half * (1.0 - EDGE_BAND)) & (load * err > 0.0)
-        free = ((dist <= self._half) & ~held) | self._unpowered
-        v_des[free] = 0.0
-        droop = np.where(v_des * qd > 0.0, np.maximum(1.0 - np.abs(qd) * self._inv_no_load, 0.0), 1.0)
-        cap = np.maximum(self._tau0 * droop, p.friction)
-        cap[free] = p.friction[free]
-        if self._has_stuck:
-            # Stuck under load: the joint holds still (with what torque it has) while the load is high.
-            self.stuck = self._has_stuck_mask & (np.abs(load) >= self.stuck_torque)
-            v_des[self.stuck] = 0.0
-            cap[self.stuck] = self._hold_cap[self.stuck]
-        return v_des, cap
+        v, cap = np.empty(N_MOTORS), np.empty(N_MOTORS)
+        servo_law(self._target, q, qd, load, self._half, self._edge, self._inv_tau, p.velocity_limit,
+                  self._unpowered, self._tau0, self._inv_no_load, p.friction, self._hold_cap,
+                  self.stuck_torque, self._may_stick, v, cap, self.stuck)
+        return v, cap
 
     def end_frame(self, torque_mean: np.ndarray) -> None:
         """Advance the heat model by one frame with the mean applied torque of that frame."""
-        x = torque_mean / self.p.continuous_torque
-        self.temperature += self.frame_dt * (HEAT_RATE * x * x - (self.temperature - AMBIENT_C) / COOL_TIME)
+        heat_step(self.temperature, np.asarray(torque_mean, float), self.p.continuous_torque, self.frame_dt)

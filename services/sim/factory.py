@@ -19,9 +19,10 @@ from .world import World
 MAX_SLOPE_DEG = 10.0
 
 
-def check_solver(iterations: int, inner: int) -> None:
-    """The solver override's sane range; raises ValueError saying what is wrong (callers name the input)."""
-    if not (1 <= iterations <= 500 and 1 <= inner <= 20):
+def check_solver(iterations: int, inner: int | None) -> None:
+    """The solver override's sane range (inner None: adaptive); raises ValueError saying what is
+    wrong (callers name the input)."""
+    if not (1 <= iterations <= 500 and (inner is None or 1 <= inner <= 20)):
         raise ValueError("iterations must be 1..500 and inner iterations 1..20")
 
 
@@ -37,7 +38,7 @@ class TrialSpec:
     sensor_noise: bool = True
     physics_step: float | None = None
     pushes: tuple = ()  # (time [s], 'front' | 'back'): the thesis's bottle hitting the torso
-    solver: tuple[int, int] | None = None  # (solver iterations, non-contact inner iterations) override
+    solver: tuple[int, int | None] | None = None  # (solver iterations, non-contact inner iterations or None: adaptive)
 
     def validate(self) -> None:
         S.get(self.scenario)
@@ -53,7 +54,7 @@ class TrialSpec:
             try:
                 check_solver(*self.solver)
             except ValueError as e:
-                raise ValueError(f"--solver {self.solver[0]},{self.solver[1]}: {e}") from None
+                raise ValueError(f"--solver {','.join(str(x) for x in self.solver if x is not None)}: {e}") from None
         for t, side in self.pushes:
             if side not in ("front", "back") or not (math.isfinite(t) and t >= 0):
                 raise ValueError(f"--push {t}:{side}: expected TIME:front or TIME:back with TIME >= 0")
@@ -92,7 +93,9 @@ def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
     if spec.physics_step is not None:
         cfg.physics_step = spec.physics_step
     if spec.solver is not None:
-        cfg.solver_iterations, cfg.solver_inner_iterations = (int(x) for x in spec.solver)
+        it, inner = spec.solver
+        cfg.solver_iterations = int(it)
+        cfg.solver_inner_iterations = None if inner is None else int(inner)
     sim = Simulator(cfg, rng=rng_noise)
     start = S.setup(sim, S.get(spec.scenario), rng_start)
     return sim, start, cond

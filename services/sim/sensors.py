@@ -35,6 +35,8 @@ class SensorModel:
         self.effort = effort
         self.offset = offset
         self.defect = defect
+        self._any_defect = bool(np.any(defect))
+        self._torque_sigma = TORQUE_NOISE_FRACTION * np.asarray(effort, float)
         self.frozen: np.ndarray | None = None
         self.gyro_bias = tuple(float(b) for b in (rng.uniform(-GYRO_BIAS, GYRO_BIAS, 3) if noise else np.zeros(3)))
         self.fusion = TiltEstimator()
@@ -55,14 +57,14 @@ class SensorModel:
 
     def joint_angles(self, q_true: np.ndarray) -> np.ndarray:
         q = q_true - self.offset + self._n(ANGLE_NOISE, N_MOTORS)
-        if self.defect.any():
+        if self._any_defect:
             if self.frozen is None:
                 self.frozen = q.copy()
             q = np.where(self.defect, self.frozen, q)
         return q
 
     def torque(self, applied: np.ndarray) -> np.ndarray:
-        return applied + self._n(TORQUE_NOISE_FRACTION * self.effort, N_MOTORS)
+        return applied + self._n(self._torque_sigma, N_MOTORS)
 
     def imu(self, omega_torso, specific_force) -> tuple[np.ndarray, np.ndarray, float, float]:
         """Gyro and accelerometer readings (3-vectors in the torso frame) and the fused tilt.
@@ -82,10 +84,13 @@ class SensorModel:
     def reset_fusion(self, specific_force: np.ndarray) -> None:
         self.fusion.reset(specific_force)
 
-    def fsr(self, forces) -> np.ndarray:
-        z, k = self._zl, self._k
-        self._k = k + 4
-        return np.array([min(FSR_RANGE, max(0.0, forces[i] + z[k + i] * FSR_NOISE)) for i in range(4)])
+    def fsr(self, left, right) -> tuple[np.ndarray, np.ndarray]:
+        """Both feet's FSR readings (FL, FR, RL, RR each) from the true forces: noise, then the
+        sensor range. One array operation for the 8 values (this runs every frame)."""
+        k = self._k
+        self._k = k + 8
+        f = np.minimum(np.maximum(np.array(left + right) + self._z[k:k + 8] * FSR_NOISE, 0.0), FSR_RANGE)
+        return f[:4], f[4:]
 
 
 def fsr_box(fsr_xy: np.ndarray) -> tuple[float, float, float, float]:

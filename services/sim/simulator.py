@@ -5,9 +5,12 @@ the actuator law applied in each), and returns the SensorFrame the robot measure
 ground truth (`ground_truth()`) is for evaluation only; the controller never sees it.
 
 Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 15
-solver iterations with 2 inner sweeps over the non-contact constraints (motors, the HipYawPitch
-gear, joint limits), which keeps the gear within about 1 deg and the contacts quiet. The solver
-is not converged: `--solver` reruns any trial with other settings (README "Solver convergence").
+solver iterations. The non-contact constraints (motors, the HipYawPitch gear, joint limits) get
+one sweep per iteration, and three while the gear's residual is above GEAR_TOLERANCE_DEG: the
+residual is the solver's own error signal (the two HipYawPitch joints are one motor), so the
+extra work is spent where the solution is off, and the gear stays within about 1 deg. The
+solver is not converged: `--solver` reruns any trial with other settings (README "Solver
+convergence").
 """
 from __future__ import annotations
 
@@ -35,7 +38,14 @@ from .world import CHEST_OFFSET, World
 
 PHYSICS_STEP = 0.005
 SOLVER_ITERATIONS = 15
-SOLVER_INNER_ITERATIONS = 2  # Bullet's numNonContactInnerIterations: extra sweeps over motors, gear, limits
+# Bullet's numNonContactInnerIterations (sweeps over motors, gear, joint limits per iteration),
+# adapted to the HipYawPitch gear residual: BOOST_INNER_ITERATIONS for BOOST_STEPS physics steps
+# whenever the residual after a step exceeds GEAR_TOLERANCE_DEG, else SOLVER_INNER_ITERATIONS.
+# A fixed count (--solver I,N) turns the adaptation off.
+SOLVER_INNER_ITERATIONS = 1
+BOOST_INNER_ITERATIONS = 3
+GEAR_TOLERANCE_DEG = 0.5
+BOOST_STEPS = 2
 
 
 @dataclass
@@ -46,7 +56,7 @@ class SimConfig:
     sensor_noise: bool = True
     physics_step: float = PHYSICS_STEP
     solver_iterations: int = SOLVER_ITERATIONS
-    solver_inner_iterations: int = SOLVER_INNER_ITERATIONS
+    solver_inner_iterations: int | None = None  # None: adaptive (see BOOST_INNER_ITERATIONS)
 
 
 def _quat_matrix(q) -> np.ndarray:
@@ -71,6 +81,14 @@ class Simulator:
             self.client = bullet_client.BulletClient(connection_mode=pb.DIRECT)
         c = self.client
         self.substeps = int(round(FRAME_SECONDS / self.cfg.physics_step))
+        fixed = self.cfg.solver_inner_iterations
+        self._inner_base = SOLVER_INNER_ITERATIONS if fixed is None else int(fixed)
+        self._adaptive = fixed is None
+        self._inner_now = self._inner_base
+        self._boost_left = 0
+        self._gear_tolerance = math.radians(GEAR_TOLERANCE_DEG)
+        self.physics_steps = 0
+        self.boosted_steps = 0  # physics steps run with BOOST_INNER_ITERATIONS
         if self.substeps < 1 or abs(self.substeps * self.cfg.physics_step - FRAME_SECONDS) > 1e-9:
             raise ValueError(f"physics step {self.cfg.physics_step} s must divide the 10 ms frame")
         # deterministicOverlappingPairs=0: Bullet need not sort the pair cache every step (4 % of a
@@ -78,7 +96,7 @@ class Simulator:
         # tests check that the same seed gives bit-identical frames, also across processes.
         c.setPhysicsEngineParameter(fixedTimeStep=self.cfg.physics_step, numSubSteps=0,
                                     numSolverIterations=self.cfg.solver_iterations,
-                                    numNonContactInnerIterations=self.cfg.solver_inner_iterations,
+                                    numNonContactInnerIterations=self._inner_base,
                                     deterministicOverlappingPairs=0)
         self.frame = 0
         self.time = 0.0
@@ -150,6 +168,9 @@ class Simulator:
             self.link_index[info[12].decode()] = j
         self.motor_ids = [self.joint_index[m] for m in MOTORS]
         self.rhyp = self.joint_index["RHipYawPitch"]
+        self._hyp_pair = [self.joint_index["LHipYawPitch"], self.rhyp]
+        self._ids_with_rhyp = self.motor_ids + [self.rhyp]
+        self._lhyp_pos = MOTORS.index("LHipYawPitch")
         all_ids = list(range(n))
         c.setJointMotorControlArray(self.robot, all_ids, pb.VELOCITY_CONTROL, forces=[0.0] * n)
         for j in range(-1, n):
@@ -232,8 +253,33 @@ class Simulator:
 
     # ----------------------------------------------------------------- stepping
     def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        q, qd, _, tau = zip(*self._get_joint_states(self.robot, self.motor_ids))
-        return np.array(q), np.array(qd), np.array(tau)
+        """True angles, velocities and applied motor torques of the 25 motors (MOTORS order)."""
+        s = self._get_joint_states(self.robot, self.motor_ids)
+        return np.array([x[0] for x in s]), np.array([x[1] for x in s]), np.array([x[3] for x in s])
+
+    def gear_residual(self) -> float:
+        """|LHipYawPitch - RHipYawPitch| [rad]: how far the solver left the one-motor gear open."""
+        a, b = self._get_joint_states(self.robot, self._hyp_pair)
+        return abs(a[0] - b[0])
+
+    def _after_physics_step(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Read the motors' state; with the adaptive solver, choose the next step's sweeps from the
+        gear residual (one call reads all 26 joints, the last one RHipYawPitch)."""
+        s = self._get_joint_states(self.robot, self._ids_with_rhyp)
+        self.physics_steps += 1
+        if self._adaptive:
+            if self._inner_now != self._inner_base:
+                self.boosted_steps += 1  # the step just run
+            if abs(s[self._lhyp_pos][0] - s[-1][0]) > self._gear_tolerance:
+                self._boost_left = BOOST_STEPS
+            want = BOOST_INNER_ITERATIONS if self._boost_left > 0 else self._inner_base
+            if self._boost_left > 0:
+                self._boost_left -= 1
+            if want != self._inner_now:
+                self.client.setPhysicsEngineParameter(numNonContactInnerIterations=want)
+                self._inner_now = want
+        s = s[:-1]
+        return np.array([x[0] for x in s]), np.array([x[1] for x in s]), np.array([x[3] for x in s])
 
     def hold(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
         """Make `angles` the request in effect now (no pipeline delay), e.g. after posing."""
@@ -258,7 +304,7 @@ class Simulator:
             if pushes:
                 self._apply_pushes(self.time + k * self.cfg.physics_step)
             step_physics()
-            q, qd, applied = self.joint_states()
+            q, qd, applied = self._after_physics_step()
             tau_sum = applied if tau_sum is None else tau_sum + applied
         self._state = (q, qd, applied)
         self._contacts = None
@@ -328,10 +374,10 @@ class Simulator:
                               for cp in self._get_contacts(self.robot, body)]
         return self._contacts
 
-    def _foot_forces(self) -> dict[str, np.ndarray]:
-        """4 FSR forces per foot from the sole's ground contacts (points in the foot frame)."""
+    def _foot_forces(self) -> tuple[np.ndarray, np.ndarray]:
+        """4 FSR forces per foot (left, right) from the soles' ground contacts (points in the foot frame)."""
         contacts = self.ground_contacts()
-        out = {}
+        out = []
         for side, link in self.foot_links.items():
             pts = []
             mine = [cp for cp in contacts if cp[3] == link]
@@ -342,13 +388,13 @@ class Simulator:
                 for cp in mine:
                     x, y, _ = _rot_t(R, cp[5][0] - ox, cp[5][1] - oy, cp[5][2] - oz)
                     pts.append(((x, y), cp[9]))
-            out[side] = self.sensors.fsr(fsr_split(pts, self.fsr_box[side]))
-        return out
+            out.append(fsr_split(pts, self.fsr_box[side]))
+        return self.sensors.fsr(out[0], out[1])
 
     def _measure(self, q_true: np.ndarray, torque: np.ndarray) -> SensorFrame:
         omega, v_imu, R = self._imu_kinematics()
         gyro, accel, pitch, roll = self.sensors.imu(omega, self.specific_force(v_imu, R))
-        feet = self._foot_forces()
+        fsr_left, fsr_right = self._foot_forces()
         return SensorFrame(
             frame=self.frame, time=self.time,
             q=self.sensors.joint_angles(q_true),
@@ -357,7 +403,7 @@ class Simulator:
             torque=self.sensors.torque(torque),
             temperature=np.round(self.act.temperature),
             gyro=gyro, accel=accel, torso_pitch=pitch, torso_roll=roll,
-            fsr_left=feet["left"], fsr_right=feet["right"],
+            fsr_left=fsr_left, fsr_right=fsr_right,
         )
 
     # ----------------------------------------------------------------- ground truth
