@@ -121,7 +121,9 @@ class Simulator:
         c = self.client
         w = self.cfg.world
         plane = c.createCollisionShape(pb.GEOM_PLANE)
-        self.floor = c.createMultiBody(0, plane)
+        # The ground is a static rigid body, not a zero-link multibody: the solver then treats each
+        # contact row's ground side as immovable, which is what it is (about 5 % of a frame).
+        self.floor = c.createMultiBody(0, plane, useMaximalCoordinates=True)
         c.changeDynamics(self.floor, -1, lateralFriction=w.friction, restitution=0.0)
         self.ground_bodies = [self.floor]
         self.step_body = None
@@ -140,7 +142,8 @@ class Simulator:
         centre = np.array([pos[0], pos[1], 0.0]) + hd * (w.step_distance + half[0])
         centre[2] = w.step_height / 2
         self.step_body = c.createMultiBody(0, shape, vis, centre.tolist(),
-                                           pb.getQuaternionFromEuler([0, 0, self.head_heading]))
+                                           pb.getQuaternionFromEuler([0, 0, self.head_heading]),
+                                           useMaximalCoordinates=True)
         c.changeDynamics(self.step_body, -1, lateralFriction=w.friction)
         self.ground_bodies.append(self.step_body)
 
