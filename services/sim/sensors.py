@@ -86,11 +86,12 @@ class SensorModel:
 
     def fsr(self, left, right) -> tuple[np.ndarray, np.ndarray]:
         """Both feet's FSR readings (FL, FR, RL, RR each) from the true forces: noise, then the
-        sensor range. One array operation for the 8 values (this runs every frame)."""
-        k = self._k
+        sensor range. Plain floats for the 8 values (this runs every frame)."""
+        z, k = self._zl, self._k
         self._k = k + 8
-        f = np.minimum(np.maximum(np.array(left + right) + self._z[k:k + 8] * FSR_NOISE, 0.0), FSR_RANGE)
-        return f[:4], f[4:]
+        f = left + right
+        v = [min(FSR_RANGE, max(0.0, f[i] + z[k + i] * FSR_NOISE)) for i in range(8)]
+        return np.array(v[:4]), np.array(v[4:])
 
 
 def fsr_box(fsr_xy: np.ndarray) -> tuple[float, float, float, float]:
