@@ -148,11 +148,13 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
     return out
 
 
-def bench_physics(seconds: float = 4.0) -> dict:
+def bench_physics(seconds: float = 4.0, seeds: tuple[int, ...] = (3, 4, 5)) -> dict:
     """Why the physics step is 5 ms: the same lying and falling trials at 2, 5 and 10 ms.
 
     'chatter' is the largest per-joint RMS joint velocity [rad/s] over the last 3 s, while the
     robot lies (or has fallen) and holds its pose: an honest contact model keeps it near zero.
+    It depends on how each seed's robot came to rest, so each row gives the median and the
+    largest over the seeds; pitch and height are the median over the seeds.
     """
     from getup_core.messages import JointRequest
     from services.sim import scenarios as S
@@ -161,25 +163,32 @@ def bench_physics(seconds: float = 4.0) -> dict:
     rows = []
     for dt in (0.002, 0.005, 0.01):
         for scenario in ("back", "front", "fall-front"):
-            sim, start, _ = build(TrialSpec(scenario=scenario, seed=3, physics_step=dt))
-            try:
-                req = JointRequest(start.pose, S.get(scenario).hold)
-                frames = int(round(seconds / 0.01))
-                qd = []
-                t0 = time.perf_counter()
-                for k in range(frames):
-                    sim.step(req)
-                    if k >= frames - 300:
-                        qd.append(sim.joint_states()[1])
-                wall = time.perf_counter() - t0
-                gt = sim.ground_truth()
-                rms = np.sqrt((np.asarray(qd) ** 2).mean(0))
-                rows.append({"physics_step_s": dt, "scenario": scenario, "real_time_factor": round(seconds / wall, 2),
-                             "chatter_rad_s": round(float(rms.max()), 3),
-                             "final_pitch_deg": round(float(np.degrees(gt.torso_pitch)), 1),
-                             "final_height_m": round(float(gt.torso_position[2]), 3)})
-            finally:
-                sim.close()
+            chatter, pitch, height, sim_s, wall_s = [], [], [], 0.0, 0.0
+            for seed in seeds:
+                sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed, physics_step=dt))
+                try:
+                    req = JointRequest(start.pose, S.get(scenario).hold)
+                    frames = int(round(seconds / 0.01))
+                    qd = []
+                    t0 = time.perf_counter()
+                    for k in range(frames):
+                        sim.step(req)
+                        if k >= frames - 300:
+                            qd.append(sim.joint_states()[1])
+                    wall_s += time.perf_counter() - t0
+                    sim_s += seconds
+                    gt = sim.ground_truth()
+                    chatter.append(float(np.sqrt((np.asarray(qd) ** 2).mean(0)).max()))
+                    pitch.append(float(np.degrees(gt.torso_pitch)))
+                    height.append(float(gt.torso_position[2]))
+                finally:
+                    sim.close()
+            rows.append({"physics_step_s": dt, "scenario": scenario, "seeds": list(seeds),
+                         "real_time_factor": round(sim_s / wall_s, 2),
+                         "chatter_rad_s_median": round(float(np.median(chatter)), 3),
+                         "chatter_rad_s_max": round(max(chatter), 3),
+                         "final_pitch_deg": round(float(np.median(pitch)), 1),
+                         "final_height_m": round(float(np.median(height)), 3)})
     return {"benchmark": "physics", "rows": rows}
 
 

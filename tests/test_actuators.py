@@ -3,9 +3,12 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from getup_core.joints import INDEX, N_MOTORS
-from services.sim.actuators import heat_limit
+from getup_core.messages import JointRequest
+from services.sim.actuators import ActuatorParams, Actuators, heat_limit
 from services.sim.profiles import TRANSPORT_DELAY_FRAMES, Condition, nominal_play
 from tests.conftest import run
 
@@ -169,3 +172,59 @@ def test_dead_band_is_free_inside_and_engaged_at_the_edge_under_an_outward_load(
     # outside the band: driven back to the near edge
     v, cap = act.substep(t - 2 * half, zero, zero)
     assert np.all(v > 0.0)
+
+
+def _gear_gaps_during_back_getup(solver):
+    """Max HipYawPitch gear residual [deg] and boosted physics steps over a back get-up in lockstep."""
+    from services.runner import load_engine
+    from services.sim import scenarios as S
+    from services.sim.factory import TrialSpec, build
+
+    engine = load_engine()
+    sim, start, _ = build(TrialSpec(scenario="back", seed=0, solver=solver))
+    try:
+        f = sim.step(JointRequest(start.pose, S.get("back").hold))
+        worst = 0.0
+        for _ in range(450):
+            req, _ = engine.step(f)
+            f = sim.step(req)
+            worst = max(worst, math.degrees(sim.gear_residual()))
+        return worst, sim.boosted_steps, sim.physics_steps
+    finally:
+        sim.close()
+
+
+def test_adaptive_sweeps_keep_the_hip_yaw_pitch_gear_closed_during_a_get_up():
+    """The default solver adds non-contact sweeps while the gear is open; one fixed sweep leaves it
+    open about three times as far on the same get-up (0.7 against 1.9 deg when written)."""
+    from services.sim.simulator import GEAR_TOLERANCE_DEG
+
+    adaptive, boosted, steps = _gear_gaps_during_back_getup(None)
+    fixed, fixed_boosted, _ = _gear_gaps_during_back_getup((15, 1))
+    assert 0 < boosted < steps / 2, "boosts only part of the time"
+    assert fixed_boosted == 0
+    assert adaptive < 1.2
+    assert fixed > 2 * adaptive and fixed > 2 * GEAR_TOLERANCE_DEG
+
+
+_vec = st.lists(st.floats(-5.0, 5.0), min_size=N_MOTORS, max_size=N_MOTORS).map(np.array)
+
+
+@settings(max_examples=200, deadline=None)
+@given(q=_vec, qd=_vec, load=_vec, stiffness=st.floats(0.0, 1.0), play_deg=st.floats(0.0, 6.0))
+def test_servo_law_stays_within_its_physical_bounds(q, qd, load, stiffness, play_deg):
+    """Whatever the state: never faster than NAOqi's velocity limit, never more torque than
+    stiffness x effort (or gear friction), and a free or stuck joint is not driven."""
+    cond = Condition(play=np.full(N_MOTORS, math.radians(play_deg)),
+                     stuck_threshold=np.where(np.arange(N_MOTORS) % 7 == 0, 0.4, np.inf))
+    act = Actuators(ActuatorParams.nominal(), cond)
+    act.reset_hold(np.zeros(N_MOTORS), np.full(N_MOTORS, stiffness))
+    act.begin_frame()
+    v, cap = act.substep(q, qd, load)
+    p = act.p
+    assert np.all(np.abs(v) <= p.velocity_limit)
+    assert np.all(cap >= p.friction - 1e-12)
+    assert np.all(cap <= np.maximum(stiffness * p.effort, p.friction) + 1e-12)
+    assert np.all(v[act.stuck] == 0.0)
+    inside = (np.abs(act._target - q) <= act._half) & (load * (act._target - q) <= 0.0) & ~act.stuck
+    assert np.all(v[inside] == 0.0) and np.all(cap[inside] == p.friction[inside])
