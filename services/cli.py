@@ -258,7 +258,11 @@ def cmd_bench(args) -> int:
     from services import bench
 
     if args.what == "sim":
-        out = bench.bench_sim(seconds=args.seconds, solver=_solver(args.solver))
+        if not (args.seconds > 0 and args.seconds <= 600):
+            raise UsageError(f"--seconds {args.seconds:g}: simulated seconds per run must be in (0, 600]")
+        if args.repeats < 1:
+            raise UsageError(f"--repeats {args.repeats}: at least one run per workload")
+        out = bench.bench_sim(seconds=args.seconds, repeats=args.repeats, solver=_solver(args.solver))
     elif args.what == "physics":
         out = bench.bench_physics()
     elif args.what == "controller":
@@ -322,6 +326,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
     p.add_argument("what", choices=["sim", "physics", "controller"])
     p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim)")
+    p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
     p.add_argument("--json", default=None, metavar="FILE")
     p.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]", help="(sim) other solver settings")
     p.set_defaults(fn=cmd_bench)

@@ -64,6 +64,9 @@ def test_motions_check_ok_and_bad_file(tmp_path):
     (["evaluate", "--scenario", "back", "--trials", "1", "--solver", "0,3"], "--solver '0,3'"),
     (["table", "--trials", "1", "--solver", "many"], "--solver 'many'"),
     (["evaluate", "--scenario", "back", "--trials", "1", "--physics-step", "0.003"], "--physics-step 0.003"),
+    (["bench", "sim", "--seconds", "-1"], "--seconds -1"),
+    (["bench", "sim", "--repeats", "0"], "--repeats 0"),
+    (["bench", "sim", "--solver", "15,0"], "--solver '15,0'"),
 ])
 def test_getup_commands_reject_bad_input(argv, needle):
     assert_one_line_error(argv, needle)
