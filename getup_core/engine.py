@@ -29,7 +29,7 @@ import numpy as np
 from . import conditions as C
 from . import selection
 from .abort import AbortConfig, crossing, interpolate, safe_fall_request
-from .joints import INDEX, N_MOTORS
+from .joints import N_MOTORS
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
 from .kinematics import ArmGeometry
 from .limits import JointLimits

@@ -228,3 +228,20 @@ def test_servo_law_stays_within_its_physical_bounds(q, qd, load, stiffness, play
     assert np.all(v[act.stuck] == 0.0)
     inside = (np.abs(act._target - q) <= act._half) & (load * (act._target - q) <= 0.0) & ~act.stuck
     assert np.all(v[inside] == 0.0) and np.all(cap[inside] == p.friction[inside])
+
+
+def test_adaptive_sweeps_bookkeeping():
+    """Boost for BOOST_STEPS steps after a residual above the tolerance, count the boosted steps;
+    a fixed sweep count never changes."""
+    from services.sim.simulator import BOOST_INNER_ITERATIONS, BOOST_STEPS, SOLVER_INNER_ITERATIONS, AdaptiveSweeps
+
+    a = AdaptiveSweeps()
+    small, large = 0.5 * a.tolerance, 2.0 * a.tolerance
+    assert a.now == SOLVER_INNER_ITERATIONS and a.after_step(small) is None
+    assert a.after_step(large) == BOOST_INNER_ITERATIONS
+    for _ in range(BOOST_STEPS - 1):
+        assert a.after_step(small) is None  # still boosted
+    assert a.after_step(small) == SOLVER_INNER_ITERATIONS
+    assert (a.steps, a.boosted) == (BOOST_STEPS + 2, BOOST_STEPS)
+    f = AdaptiveSweeps(fixed=2)
+    assert f.now == 2 and f.after_step(large) is None and f.boosted == 0 and f.steps == 1

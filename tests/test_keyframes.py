@@ -1,5 +1,4 @@
 """Motion files: validation with locations, interpolation, blocks, waits, abort bounds, mirroring."""
-import copy
 import math
 
 import numpy as np

@@ -25,7 +25,7 @@ import pybullet as pb
 from pybullet_utils import bullet_client
 
 from getup_core.imu_fusion import angles_from_up
-from getup_core.joints import INDEX, MOTORS, N_MOTORS
+from getup_core.joints import INDEX, MOTORS
 from getup_core.messages import FRAME_SECONDS, GroundTruth, JointRequest, SensorFrame
 
 from . import figures as F
@@ -59,6 +59,48 @@ class SimConfig:
     solver_inner_iterations: int | None = None  # None: adaptive (see BOOST_INNER_ITERATIONS)
 
 
+@dataclass
+class AdaptiveSweeps:
+    """How many non-contact sweeps Bullet's next physics step gets, from the gear residual after
+    the last one (pure bookkeeping, so it can be tested without Bullet). `fixed` turns it off."""
+
+    fixed: int | None = None
+    tolerance: float = math.radians(GEAR_TOLERANCE_DEG)  # [rad]
+    now: int = field(init=False)
+    boost_left: int = field(init=False, default=0)
+    steps: int = field(init=False, default=0)  # physics steps seen
+    boosted: int = field(init=False, default=0)  # of those, run with BOOST_INNER_ITERATIONS
+
+    def __post_init__(self) -> None:
+        self.now = self.base
+
+    @property
+    def base(self) -> int:
+        return SOLVER_INNER_ITERATIONS if self.fixed is None else int(self.fixed)
+
+    def after_step(self, gear_residual: float) -> int | None:
+        """Count the step just run; return the sweep count to set for the next one, or None if unchanged."""
+        self.steps += 1
+        if self.fixed is not None:
+            return None
+        if self.now != self.base:
+            self.boosted += 1
+        if gear_residual > self.tolerance:
+            self.boost_left = BOOST_STEPS
+        want = BOOST_INNER_ITERATIONS if self.boost_left > 0 else self.base
+        if self.boost_left > 0:
+            self.boost_left -= 1
+        if want == self.now:
+            return None
+        self.now = want
+        return want
+
+
+def _motor_arrays(s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Angles, velocities and applied torques from PyBullet's joint states."""
+    return np.array([x[0] for x in s]), np.array([x[1] for x in s]), np.array([x[3] for x in s])
+
+
 def _quat_matrix(q) -> np.ndarray:
     return np.array(pb.getMatrixFromQuaternion(q)).reshape(3, 3)
 
@@ -81,14 +123,7 @@ class Simulator:
             self.client = bullet_client.BulletClient(connection_mode=pb.DIRECT)
         c = self.client
         self.substeps = int(round(FRAME_SECONDS / self.cfg.physics_step))
-        fixed = self.cfg.solver_inner_iterations
-        self._inner_base = SOLVER_INNER_ITERATIONS if fixed is None else int(fixed)
-        self._adaptive = fixed is None
-        self._inner_now = self._inner_base
-        self._boost_left = 0
-        self._gear_tolerance = math.radians(GEAR_TOLERANCE_DEG)
-        self.physics_steps = 0
-        self.boosted_steps = 0  # physics steps run with BOOST_INNER_ITERATIONS
+        self.sweeps = AdaptiveSweeps(self.cfg.solver_inner_iterations)
         if self.substeps < 1 or abs(self.substeps * self.cfg.physics_step - FRAME_SECONDS) > 1e-9:
             raise ValueError(f"physics step {self.cfg.physics_step} s must divide the 10 ms frame")
         # deterministicOverlappingPairs=0: Bullet need not sort the pair cache every step (4 % of a
@@ -96,7 +131,7 @@ class Simulator:
         # tests check that the same seed gives bit-identical frames, also across processes.
         c.setPhysicsEngineParameter(fixedTimeStep=self.cfg.physics_step, numSubSteps=0,
                                     numSolverIterations=self.cfg.solver_iterations,
-                                    numNonContactInnerIterations=self._inner_base,
+                                    numNonContactInnerIterations=self.sweeps.base,
                                     deterministicOverlappingPairs=0)
         self.frame = 0
         self.time = 0.0
@@ -122,7 +157,7 @@ class Simulator:
         w = self.cfg.world
         plane = c.createCollisionShape(pb.GEOM_PLANE)
         # The ground is a static rigid body, not a zero-link multibody: the solver then treats each
-        # contact row's ground side as immovable, which is what it is (about 5 % of a frame).
+        # contact row's ground side as immovable, which is what it is (3-7 % of a frame).
         self.floor = c.createMultiBody(0, plane, useMaximalCoordinates=True)
         c.changeDynamics(self.floor, -1, lateralFriction=w.friction, restitution=0.0)
         self.ground_bodies = [self.floor]
@@ -257,8 +292,16 @@ class Simulator:
     # ----------------------------------------------------------------- stepping
     def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """True angles, velocities and applied motor torques of the 25 motors (MOTORS order)."""
-        s = self._get_joint_states(self.robot, self.motor_ids)
-        return np.array([x[0] for x in s]), np.array([x[1] for x in s]), np.array([x[3] for x in s])
+        return _motor_arrays(self._get_joint_states(self.robot, self.motor_ids))
+
+    @property
+    def physics_steps(self) -> int:
+        return self.sweeps.steps
+
+    @property
+    def boosted_steps(self) -> int:
+        """Physics steps the adaptive solver ran with BOOST_INNER_ITERATIONS sweeps."""
+        return self.sweeps.boosted
 
     def gear_residual(self) -> float:
         """|LHipYawPitch - RHipYawPitch| [rad]: how far the solver left the one-motor gear open."""
@@ -266,23 +309,13 @@ class Simulator:
         return abs(a[0] - b[0])
 
     def _after_physics_step(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Read the motors' state; with the adaptive solver, choose the next step's sweeps from the
-        gear residual (one call reads all 26 joints, the last one RHipYawPitch)."""
+        """Read the motors' state and set the next step's sweeps from the gear residual (one call
+        reads all 26 joints, the last one RHipYawPitch)."""
         s = self._get_joint_states(self.robot, self._ids_with_rhyp)
-        self.physics_steps += 1
-        if self._adaptive:
-            if self._inner_now != self._inner_base:
-                self.boosted_steps += 1  # the step just run
-            if abs(s[self._lhyp_pos][0] - s[-1][0]) > self._gear_tolerance:
-                self._boost_left = BOOST_STEPS
-            want = BOOST_INNER_ITERATIONS if self._boost_left > 0 else self._inner_base
-            if self._boost_left > 0:
-                self._boost_left -= 1
-            if want != self._inner_now:
-                self.client.setPhysicsEngineParameter(numNonContactInnerIterations=want)
-                self._inner_now = want
-        s = s[:-1]
-        return np.array([x[0] for x in s]), np.array([x[1] for x in s]), np.array([x[3] for x in s])
+        inner = self.sweeps.after_step(abs(s[self._lhyp_pos][0] - s[-1][0]))
+        if inner is not None:
+            self.client.setPhysicsEngineParameter(numNonContactInnerIterations=inner)
+        return _motor_arrays(s[:-1])
 
     def hold(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
         """Make `angles` the request in effect now (no pipeline delay), e.g. after posing."""
