@@ -45,11 +45,12 @@ def test_torque_reading_is_the_static_gravity_torque(rig):
     assert -f.torque[SP] == pytest.approx(gravity_torque, rel=0.02)
 
 
-@pytest.mark.parametrize("extra", [0, 2])
-def test_measured_delay_equals_configured(rig, extra):
+@pytest.mark.parametrize("extra, joint", [(0, "HeadYaw"), (2, "HeadYaw"), (0, "LHand"), (2, "RHand")])
+def test_measured_delay_equals_configured(rig, extra, joint):
+    """Also for the hands, which the simulator moves itself (KINEMATIC_JOINTS)."""
     cond = Condition(play=np.zeros(N_MOTORS), extra_delay_frames=extra)
     sim = rig(cond)
-    j = INDEX["HeadYaw"]
+    j = INDEX[joint]
     run(sim, np.zeros(N_MOTORS), _stiff(1.0), 30)
     target = np.zeros(N_MOTORS)
     target[j] = math.radians(10)
@@ -245,3 +246,19 @@ def test_adaptive_sweeps_bookkeeping():
     assert (a.steps, a.boosted) == (BOOST_STEPS + 2, BOOST_STEPS)
     f = AdaptiveSweeps(fixed=2)
     assert f.now == 2 and f.after_step(large) is None and f.boosted == 0 and f.steps == 1
+
+
+def test_kinematic_hand_is_not_driven_at_stiffness_zero_and_stays_within_its_limits(rig):
+    sim = rig(Condition(play=np.zeros(N_MOTORS)))
+    h = INDEX["LHand"]
+    target = np.zeros(N_MOTORS)
+    target[h] = 5.0  # beyond the limit: the request is clipped, the hand stops at the limit
+    stiff = _stiff(1.0)
+    frames = run(sim, target, stiff, 40)
+    lo, hi = sim._kin_limits[0]
+    assert lo <= sim.true_joint_angles()[h] <= hi
+    assert math.degrees(frames[-1].q[h]) == pytest.approx(math.degrees(hi), abs=0.5)
+    stiff[h] = 0.0
+    target[h] = 0.0
+    frames = run(sim, target, stiff, 20)
+    assert math.degrees(frames[-1].q[h]) == pytest.approx(math.degrees(hi), abs=0.5), "unpowered: it stays"

@@ -47,6 +47,14 @@ BOOST_INNER_ITERATIONS = 3
 GEAR_TOLERANCE_DEG = 0.5
 BOOST_STEPS = 2
 
+# LHand and RHand each turn a 2 g gripper link that has no collision shape and whose CoM sits on
+# its joint axis: turning it changes nothing about the robot's dynamics. So Bullet does not drive
+# them (two motor rows fewer, about 5 % of a frame; the joints stay in the model, unpowered), and
+# the simulator moves the hands itself with the same servo law (delay, lag, velocity limit, play,
+# stiffness); their readings come from that. (Making them fixed joints in Bullet instead opened
+# the HipYawPitch gear's residual by half, for reasons not found.)
+KINEMATIC_JOINTS = ("LHand", "RHand")
+
 
 @dataclass
 class SimConfig:
@@ -94,11 +102,6 @@ class AdaptiveSweeps:
             return None
         self.now = want
         return want
-
-
-def _motor_arrays(s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Angles, velocities and applied torques from PyBullet's joint states."""
-    return np.array([x[0] for x in s]), np.array([x[1] for x in s]), np.array([x[3] for x in s])
 
 
 def _quat_matrix(q) -> np.ndarray:
@@ -205,6 +208,12 @@ class Simulator:
             self.link_names[j] = info[12].decode()
             self.link_index[info[12].decode()] = j
         self.motor_ids = [self.joint_index[m] for m in MOTORS]
+        self._kin_pos = [INDEX[m] for m in KINEMATIC_JOINTS]  # ascending, as in MOTORS
+        self._driven_ids = [j for i, j in enumerate(self.motor_ids) if i not in self._kin_pos]  # Bullet's motors
+        self._kin_q = [0.0] * len(KINEMATIC_JOINTS)  # the kinematic joints' true angle [rad] and velocity
+        self._kin_qd = [0.0] * len(KINEMATIC_JOINTS)
+        self._kin_limits = [F.limits(m) for m in KINEMATIC_JOINTS]
+        self._kin_ids = [self.motor_ids[i] for i in self._kin_pos]
         self.rhyp = self.joint_index["RHipYawPitch"]
         self._hyp_pair = [self.joint_index["LHipYawPitch"], self.rhyp]
         self._ids_with_rhyp = self.motor_ids + [self.rhyp]
@@ -232,6 +241,7 @@ class Simulator:
         self._get_base_pose = c.getBasePositionAndOrientation
         self._get_contacts = c.getContactPoints
         self._get_link_state = c.getLinkState
+        self._reset_joints = c.resetJointStatesMultiDof
         self.masses = np.array([c.getDynamicsInfo(self.robot, j)[0] for j in range(-1, n)])
         self.total_mass = float(self.masses.sum())
         fsr = F.figures()["sensors"]["fsr"]
@@ -259,6 +269,9 @@ class Simulator:
         c = self.client
         for i, j in enumerate(self.motor_ids):
             c.resetJointState(self.robot, j, float(angles[i]), 0.0)
+        for k, i in enumerate(self._kin_pos):
+            lo, hi = self._kin_limits[k]
+            self._kin_q[k], self._kin_qd[k] = min(max(float(angles[i]), lo), hi), 0.0
         c.resetJointState(self.robot, self.rhyp, float(angles[INDEX["LHipYawPitch"]]), 0.0)
         p, q = pb.multiplyTransforms(list(torso_pos), list(torso_quat), *self._base_local)
         c.resetBasePositionAndOrientation(self.robot, p, q)
@@ -292,7 +305,30 @@ class Simulator:
     # ----------------------------------------------------------------- stepping
     def joint_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """True angles, velocities and applied motor torques of the 25 motors (MOTORS order)."""
-        return _motor_arrays(self._get_joint_states(self.robot, self.motor_ids))
+        return self._motor_arrays(self._get_joint_states(self.robot, self.motor_ids))
+
+    def _motor_arrays(self, s) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Angles, velocities and applied torques (MOTORS order) from PyBullet's joint states, the
+        kinematic joints from their own state (no load: the gripper touches nothing)."""
+        q, qd, tau = [x[0] for x in s], [x[1] for x in s], [x[3] for x in s]
+        for k, i in enumerate(self._kin_pos):
+            q[i], qd[i], tau[i] = self._kin_q[k], self._kin_qd[k], 0.0
+        return np.array(q), np.array(qd), np.array(tau)
+
+    def _move_kinematic(self, v: np.ndarray) -> None:
+        """The kinematic joints follow their velocity target for one physics step, within their
+        limits. Bullet's (unpowered) joints are set to the same angle and velocity first, so that
+        they move along instead of swinging free."""
+        dt = self.cfg.physics_step
+        start, vel = [], []
+        for k, i in enumerate(self._kin_pos):
+            lo, hi = self._kin_limits[k]
+            q0 = self._kin_q[k]
+            q1 = min(max(q0 + float(v[i]) * dt, lo), hi)
+            self._kin_q[k], self._kin_qd[k] = q1, (q1 - q0) / dt
+            start.append([q0])
+            vel.append([self._kin_qd[k]])
+        self._reset_joints(self.robot, self._kin_ids, targetValues=start, targetVelocities=vel)
 
     @property
     def physics_steps(self) -> int:
@@ -315,7 +351,7 @@ class Simulator:
         inner = self.sweeps.after_step(abs(s[self._lhyp_pos][0] - s[-1][0]))
         if inner is not None:
             self.client.setPhysicsEngineParameter(numNonContactInnerIterations=inner)
-        return _motor_arrays(s[:-1])
+        return self._motor_arrays(s[:-1])
 
     def hold(self, angles: np.ndarray, stiffness: np.ndarray) -> None:
         """Make `angles` the request in effect now (no pipeline delay), e.g. after posing."""
@@ -331,12 +367,16 @@ class Simulator:
         if self._state is None:
             self._state = self.joint_states()
         q, qd, applied = self._state
-        robot, ids, set_motors, step_physics = self.robot, self.motor_ids, self._set_motors, self._step_physics
+        robot, ids, set_motors, step_physics = self.robot, self._driven_ids, self._set_motors, self._step_physics
         pushes = self.cfg.world.pushes
         tau_sum = None
         for k in range(self.substeps):
             v, cap = act.substep(q, qd, applied)
-            set_motors(robot, ids, pb.VELOCITY_CONTROL, targetVelocities=v.tolist(), forces=cap.tolist())
+            vl, cl = v.tolist(), cap.tolist()
+            for i in reversed(self._kin_pos):
+                del vl[i], cl[i]
+            set_motors(robot, ids, pb.VELOCITY_CONTROL, targetVelocities=vl, forces=cl)
+            self._move_kinematic(v)
             if pushes:
                 self._apply_pushes(self.time + k * self.cfg.physics_step)
             step_physics()
