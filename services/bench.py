@@ -31,6 +31,20 @@ def _pin_one_core() -> int | None:
         return None
 
 
+def reference_loop_ms() -> float:
+    """Wall time of a fixed pure-Python loop (3 million additions) [ms]: how fast this machine is
+    right now. On a shared VM it tells a slow machine from a slow simulator; it is reported, never
+    used to correct a figure."""
+    times = []
+    for _ in range(3):  # the median of three
+        t = time.perf_counter()
+        s = 0
+        for i in range(3_000_000):
+            s += i
+        times.append(time.perf_counter() - t)
+    return round(sorted(times)[1] * 1e3, 1)
+
+
 @dataclass
 class _Probe:
     """What the untimed rerun of a get-up records: the gear residual per frame [deg], the
@@ -121,6 +135,7 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
         iterations, inner = solver
 
     core = _pin_one_core()
+    ref_before = reference_loop_ms()
     out = {"benchmark": "sim", "runs_per_workload": repeats, "simulated_seconds_per_run": seconds,
            "pinned_core": core, "physics_step_s": SIM.PHYSICS_STEP, "solver_iterations": iterations, "solver_inner_iterations": inner,
            "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine()}
@@ -145,6 +160,7 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
     out["getup"]["hip_yaw_pitch_gap_deg"] = _pct(probe.gaps, (50, 95))
     out["getup"]["physics_share_of_step"] = round(probe.physics_s / step_total, 3)
     out["getup"]["boosted_share_of_physics_steps"] = round(probe.boosted / max(1, probe.steps), 3)
+    out["reference_loop_ms"] = {"before": ref_before, "after": reference_loop_ms()}
     return out
 
 

@@ -49,7 +49,7 @@ BOOST_STEPS = 2
 
 # LHand and RHand each turn a 2 g gripper link that has no collision shape and whose CoM sits on
 # its joint axis: turning it changes nothing about the robot's dynamics. So Bullet does not drive
-# them (two motor rows fewer, about 5 % of a frame; the joints stay in the model, unpowered), and
+# them (two motor rows fewer, 2-3 % of the instructions per frame; the joints stay in the model, unpowered), and
 # the simulator moves the hands itself with the same servo law (delay, lag, velocity limit, play,
 # stiffness); their readings come from that. (Making them fixed joints in Bullet instead opened
 # the HipYawPitch gear's residual by half, for reasons not found.)
