@@ -255,7 +255,7 @@ def test_kinematic_hand_is_not_driven_at_stiffness_zero_and_stays_within_its_lim
     target[h] = 5.0  # beyond the limit: the request is clipped, the hand stops at the limit
     stiff = _stiff(1.0)
     frames = run(sim, target, stiff, 40)
-    lo, hi = sim._kin_limits[0]
+    lo, hi = sim.params.lower[h], sim.params.upper[h]
     assert lo <= sim.true_joint_angles()[h] <= hi
     assert math.degrees(frames[-1].q[h]) == pytest.approx(math.degrees(hi), abs=0.5)
     stiff[h] = 0.0

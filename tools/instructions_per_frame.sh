@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Instructions per 10 ms frame of the back get-up in lockstep (simulator + controller), counted by
-# valgrind's callgrind: a figure this VM's noisy neighbours cannot move, for comparing two versions
-# of the code (run it in each checkout). Needs valgrind (not installed by the Makefile) and .venv.
+# Instructions per 10 ms frame of the back get-up in lockstep (simulator + controller, the loop of
+# `nao-getup bench sim`), counted by valgrind's callgrind: a figure this VM's noisy neighbours
+# cannot move, for comparing two versions of the code (run it in each checkout). Needs valgrind (not installed by the Makefile) and .venv.
 # Usage: tools/instructions_per_frame.sh [FROM_FRAME TO_FRAME]   (default 50 250)
 set -euo pipefail
 export PYTHONHASHSEED=0  # the same dict and set orders in every run
@@ -9,20 +9,9 @@ cd "$(dirname "$0")/.."
 from=${1:-50}; to=${2:-250}
 command -v valgrind >/dev/null || { echo "instructions_per_frame: valgrind is not installed" >&2; exit 2; }
 run() {
-  valgrind --tool=callgrind --callgrind-out-file=/dev/null .venv/bin/python - "$1" <<'PY' 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
-import sys
-from getup_core.messages import JointRequest
-from services.runner import load_engine
-from services.sim import scenarios as S
-from services.sim.factory import TrialSpec, build
-engine = load_engine()
-sim, start, _ = build(TrialSpec(scenario="back", seed=0))
-f = sim.step(JointRequest(start.pose, S.get("back").hold))
-for _ in range(int(sys.argv[1])):
-    req, _ = engine.step(f)
-    f = sim.step(req)
-sim.close()
-PY
+  valgrind --tool=callgrind --callgrind-out-file=/dev/null .venv/bin/python -c \
+    "import sys; from services.bench import _getup_lockstep; _getup_lockstep('back', 0, int(sys.argv[1]) * 0.01)" \
+    "$1" 2>&1 | sed -n 's/.*Collected : \([0-9]*\).*/\1/p'
 }
 run "$from" > /dev/null  # compiles and caches numba's kernels first, so both counts below reuse them
 a=$(run "$from"); b=$(run "$to")

@@ -157,7 +157,6 @@ class Actuators:
 
     def __init__(self, params: ActuatorParams, cond: Condition, frame_dt: float = 0.01) -> None:
         self.p = params
-        self.c = cond
         self.frame_dt = frame_dt
         self.delay_frames = TRANSPORT_DELAY_FRAMES + int(cond.extra_delay_frames)
         self.tau = params.servo_lag / np.asarray(cond.servo_gain)

@@ -212,7 +212,6 @@ class Simulator:
         self._driven_ids = [j for i, j in enumerate(self.motor_ids) if i not in self._kin_pos]  # Bullet's motors
         self._kin_q = [0.0] * len(KINEMATIC_JOINTS)  # the kinematic joints' true angle [rad] and velocity
         self._kin_qd = [0.0] * len(KINEMATIC_JOINTS)
-        self._kin_limits = [F.limits(m) for m in KINEMATIC_JOINTS]
         self._kin_ids = [self.motor_ids[i] for i in self._kin_pos]
         self.rhyp = self.joint_index["RHipYawPitch"]
         self._hyp_pair = [self.joint_index["LHipYawPitch"], self.rhyp]
@@ -269,9 +268,9 @@ class Simulator:
         c = self.client
         for i, j in enumerate(self.motor_ids):
             c.resetJointState(self.robot, j, float(angles[i]), 0.0)
+        lower, upper = self.params.lower, self.params.upper
         for k, i in enumerate(self._kin_pos):
-            lo, hi = self._kin_limits[k]
-            self._kin_q[k], self._kin_qd[k] = min(max(float(angles[i]), lo), hi), 0.0
+            self._kin_q[k], self._kin_qd[k] = min(max(float(angles[i]), lower[i]), upper[i]), 0.0
         c.resetJointState(self.robot, self.rhyp, float(angles[INDEX["LHipYawPitch"]]), 0.0)
         p, q = pb.multiplyTransforms(list(torso_pos), list(torso_quat), *self._base_local)
         c.resetBasePositionAndOrientation(self.robot, p, q)
@@ -315,16 +314,21 @@ class Simulator:
             q[i], qd[i], tau[i] = self._kin_q[k], self._kin_qd[k], 0.0
         return np.array(q), np.array(qd), np.array(tau)
 
-    def _move_kinematic(self, v: np.ndarray) -> None:
-        """The kinematic joints follow their velocity target for one physics step, within their
-        limits. Bullet's (unpowered) joints are set to the same angle and velocity first, so that
-        they move along instead of swinging free."""
+    def _drive(self, v: np.ndarray, cap: np.ndarray) -> None:
+        """Apply one substep of the servo law: Bullet's motors get their velocity targets and torque
+        caps; the kinematic joints follow their velocity target within their limits, and Bullet's
+        (unpowered) joints for them are set to the same angle and velocity first, so that they move
+        along instead of swinging free."""
+        vl, cl = v.tolist(), cap.tolist()
+        for i in reversed(self._kin_pos):
+            del vl[i], cl[i]
+        self._set_motors(self.robot, self._driven_ids, pb.VELOCITY_CONTROL, targetVelocities=vl, forces=cl)
         dt = self.cfg.physics_step
+        lower, upper = self.params.lower, self.params.upper
         start, vel = [], []
         for k, i in enumerate(self._kin_pos):
-            lo, hi = self._kin_limits[k]
             q0 = self._kin_q[k]
-            q1 = min(max(q0 + float(v[i]) * dt, lo), hi)
+            q1 = min(max(q0 + float(v[i]) * dt, lower[i]), upper[i])
             self._kin_q[k], self._kin_qd[k] = q1, (q1 - q0) / dt
             start.append([q0])
             vel.append([self._kin_qd[k]])
@@ -367,16 +371,11 @@ class Simulator:
         if self._state is None:
             self._state = self.joint_states()
         q, qd, applied = self._state
-        robot, ids, set_motors, step_physics = self.robot, self._driven_ids, self._set_motors, self._step_physics
+        step_physics = self._step_physics
         pushes = self.cfg.world.pushes
         tau_sum = None
         for k in range(self.substeps):
-            v, cap = act.substep(q, qd, applied)
-            vl, cl = v.tolist(), cap.tolist()
-            for i in reversed(self._kin_pos):
-                del vl[i], cl[i]
-            set_motors(robot, ids, pb.VELOCITY_CONTROL, targetVelocities=vl, forces=cl)
-            self._move_kinematic(v)
+            self._drive(*act.substep(q, qd, applied))
             if pushes:
                 self._apply_pushes(self.time + k * self.cfg.physics_step)
             step_physics()
