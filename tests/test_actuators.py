@@ -262,3 +262,20 @@ def test_kinematic_hand_is_not_driven_at_stiffness_zero_and_stays_within_its_lim
     target[h] = 0.0
     frames = run(sim, target, stiff, 20)
     assert math.degrees(frames[-1].q[h]) == pytest.approx(math.degrees(hi), abs=0.5), "unpowered: it stays"
+
+
+def test_bullet_hand_rotors_are_free_and_synced_for_a_snapshot(rig):
+    """Bullet's hand joints are free rotors (no motor, no stop) that do not feed back into the
+    readings; `sync_kinematic_joints` puts them at the hand's state before anything looks."""
+    sim = rig(Condition(play=np.zeros(N_MOTORS)))
+    target = np.zeros(N_MOTORS)
+    target[INDEX["LHand"]] = 0.6
+    target[INDEX["LWristYaw"]] = 1.2  # the wrist turns about the hand's axis: the free rotor lags
+    frames = run(sim, target, _stiff(1.0), 60)
+    c = sim.client
+    bullet = c.getJointState(sim.robot, sim._kin_ids[0])[0]
+    hand = sim._kin_q[0]
+    assert bullet < sim.params.lower[INDEX["LHand"]] - 0.5, "the rotor stays behind the turning wrist, past the hand's stop"
+    assert frames[-1].q[INDEX["LHand"]] == pytest.approx(0.6, abs=0.01), "the reading is the hand's"
+    sim.sync_kinematic_joints()
+    assert c.getJointState(sim.robot, sim._kin_ids[0])[0] == pytest.approx(hand, abs=1e-12)

@@ -18,6 +18,7 @@ def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    sim.sync_kinematic_joints()  # Bullet's hand joints are free rotors while stepping
     pos, _ = sim.torso_pose()
     target = [float(pos[0]), float(pos[1]), 0.2]
     yaw_deg = math.degrees(sim.head_heading)

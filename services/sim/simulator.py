@@ -47,13 +47,17 @@ BOOST_INNER_ITERATIONS = 3
 GEAR_TOLERANCE_DEG = 0.5
 BOOST_STEPS = 2
 
-# LHand and RHand each turn a 2 g gripper link that has no collision shape and whose CoM sits on
-# its joint axis: turning it changes nothing about the robot's dynamics. So Bullet does not drive
-# them (two motor rows fewer, 2-3 % of the instructions per frame; the joints stay in the model, unpowered), and
-# the simulator moves the hands itself with the same servo law (delay, lag, velocity limit, play,
-# stiffness); their readings come from that. (Making them fixed joints in Bullet instead opened
-# the HipYawPitch gear's residual by half, for reasons not found.)
+# LHand and RHand each turn a 2 g gripper link that has no collision shape, an isotropic inertia and
+# its CoM on the joint axis: turning it changes nothing about the robot's dynamics. So Bullet does
+# not drive them (two motor rows fewer), and the simulator moves the hands itself with the same
+# servo law (delay, lag, velocity limit, play, stiffness); their readings come from that. Bullet's
+# hand joints are free rotors: unpowered, their limits opened (KINEMATIC_ROTOR_LIMIT) so that the
+# rotor never strikes a stop, and not reset while stepping (a reset per step cost about 4 % of
+# Bullet's work per frame, a stop struck between resets about as much again). Their angle in Bullet
+# means nothing; `sync_kinematic_joints` sets it to the hand's before a snapshot. (Making them
+# fixed joints instead opened the HipYawPitch gear's residual by half, for reasons not found.)
 KINEMATIC_JOINTS = ("LHand", "RHand")
+KINEMATIC_ROTOR_LIMIT = 1e6  # [rad], Bullet's limits of the free hand rotors (about 9 h at 30 rad/s)
 
 
 @dataclass
@@ -217,6 +221,8 @@ class Simulator:
         self._hyp_pair = [self.joint_index["LHipYawPitch"], self.rhyp]
         self._ids_with_rhyp = self.motor_ids + [self.rhyp]
         self._lhyp_pos = MOTORS.index("LHipYawPitch")
+        for j in self._kin_ids:
+            c.changeDynamics(self.robot, j, jointLowerLimit=-KINEMATIC_ROTOR_LIMIT, jointUpperLimit=KINEMATIC_ROTOR_LIMIT)
         all_ids = list(range(n))
         c.setJointMotorControlArray(self.robot, all_ids, pb.VELOCITY_CONTROL, forces=[0.0] * n)
         for j in range(-1, n):
@@ -316,23 +322,24 @@ class Simulator:
 
     def _drive(self, v: np.ndarray, cap: np.ndarray) -> None:
         """Apply one substep of the servo law: Bullet's motors get their velocity targets and torque
-        caps; the kinematic joints follow their velocity target within their limits, and Bullet's
-        (unpowered) joints for them are set to the same angle and velocity first, so that they move
-        along instead of swinging free."""
+        caps; the kinematic joints follow their velocity target within their limits (Bullet's free
+        rotors for them are left alone: see KINEMATIC_JOINTS)."""
         vl, cl = v.tolist(), cap.tolist()
         for i in reversed(self._kin_pos):
             del vl[i], cl[i]
         self._set_motors(self.robot, self._driven_ids, pb.VELOCITY_CONTROL, targetVelocities=vl, forces=cl)
         dt = self.cfg.physics_step
         lower, upper = self.params.lower, self.params.upper
-        start, vel = [], []
         for k, i in enumerate(self._kin_pos):
             q0 = self._kin_q[k]
             q1 = min(max(q0 + float(v[i]) * dt, lower[i]), upper[i])
             self._kin_q[k], self._kin_qd[k] = q1, (q1 - q0) / dt
-            start.append([q0])
-            vel.append([self._kin_qd[k]])
-        self._reset_joints(self.robot, self._kin_ids, targetValues=start, targetVelocities=vel)
+
+    def sync_kinematic_joints(self) -> None:
+        """Set Bullet's free hand rotors to the hands' state, for anything that looks at Bullet's
+        copy of them (a snapshot); nothing in the dynamics depends on them."""
+        self._reset_joints(self.robot, self._kin_ids, targetValues=[[q] for q in self._kin_q],
+                           targetVelocities=[[qd] for qd in self._kin_qd])
 
     @property
     def physics_steps(self) -> int:
