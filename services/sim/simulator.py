@@ -450,7 +450,8 @@ class Simulator:
         self.sensors.reset_fusion(self.specific_force(v_imu, R))
 
     def ground_contacts(self) -> list:
-        """Contact points between the robot and the ground (floor, step), once per frame."""
+        """Contact points between the robot and the ground (floor, step), for the ground truth; fetched
+        at most once per frame (the FSRs ask per foot)."""
         if self._contacts is None:
             self._contacts = [cp for body in self.ground_bodies
                               for cp in self._get_contacts(self.robot, body)]
