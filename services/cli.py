@@ -12,7 +12,6 @@ import time
 from pathlib import Path
 
 
-
 class UsageError(Exception):
     """Bad input from the user: reported in one line, exit code 2."""
 
