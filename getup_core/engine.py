@@ -42,9 +42,11 @@ import numpy as np
 from . import conditions as C
 from . import selection
 from .abort import AbortConfig, crossing, interpolate, safe_fall_request
+from .balancer import Balancer, BalancerConfig
+from .compensation import Compensator, Entry
 from .joints import N_MOTORS
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
-from .kinematics import ArmGeometry
+from .kinematics import ArmGeometry, BodyModel, measured_com_foot
 from .limits import JointLimits
 from .messages import FRAME_SECONDS, JointRequest, SensorFrame
 
@@ -62,10 +64,14 @@ class EngineConfig:
     settle_s: float = 1.0  # hold the stand pose this long after a get-up before 'standing'
     settle_timeout_s: float = 3.0  # settling this long without getting upright: the next attempt
     settle_tilt_deg: float = 35.0  # a motion ends on the feet within this tilt: settle, else re-decide
+    on_feet_grace_s: float = 0.3  # a motion's end waits this long for the feet to be loaded (FSR dips while rocking)
     lifted_s: float = 0.5  # standing with unloaded feet this long: lifted
     help_stiffness: float = 0.1
     stand_motion: str = "stand"
     max_catch_up_frames: int = 25  # lost frames caught up at most (a longer gap is counted, not replayed)
+    balancer: bool = True  # the CoM_foot PID (needs a BodyModel); False = ablated
+    compensation: bool = True  # joint compensation; False = ablated
+    balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
 
 
 @dataclass
@@ -127,6 +133,15 @@ class Player:
         self.done = False
         self.ended_wait: str | None = None  # how the last wait ended: held, max, cancelled
         self._last_kf: Keyframe | None = None
+        # joint compensation: a function of the keyframe's entries -> target offsets [rad], set by
+        # the engine (None = off); the offsets go into the keyframe targets, so the request of the
+        # keyframe's last frame (the next keyframe's start) carries them on without a jump
+        self.comp_fn = None
+        self.comp = np.zeros(N_MOTORS)
+        # the balancer's setpoint runs from the previous keyframe's end setpoint (None: from the
+        # measured CoM_foot when balancing starts) to this keyframe's
+        self.sp_prev: np.ndarray | None = None
+        self.sp_end: np.ndarray | None = None
 
     # -- sequencing
     def _advance(self, obs: C.Observation) -> bool:
@@ -157,6 +172,8 @@ class Player:
         self.stiffness = np.where(np.isnan(kf.stiffness), self.stiffness, kf.stiffness)
         self.bounds_end = kf.abort or self.bounds_prev
         self.waiting = False
+        self.sp_prev = self.sp_end
+        self.sp_end = None if kf.balance is None else np.array(kf.balance.setpoint, float)
 
     def _finish(self) -> None:
         """The keyframe (and its wait) is over: its end bounds become the next one's start bounds."""
@@ -194,16 +211,29 @@ class Player:
                     self._finish()
                     continue
                 self.wait_t += FRAME_SECONDS
+                self.request = self.target + self._compensation()
                 return
             self.f += 1
             a = self.f / self.n
-            self.request = self.start + (self.target - self.start) * a if self.f < self.n else self.target.copy()
+            target = self.target + self._compensation()
+            self.request = self.start + (target - self.start) * a if self.f < self.n else target
             if self.f >= self.n:
                 if self.kf.wait is not None:
                     self.waiting, self.wait_t, self.wait_grew, self.wait_last = True, 0.0, 0, None
                 else:
                     self._finish()
             return
+
+    def _compensation(self) -> np.ndarray | float:
+        if self.comp_fn is None or not self.kf.compensation:
+            self.comp = np.zeros(N_MOTORS)
+            return 0.0
+        self.comp = self.comp_fn(self.kf.compensation)
+        return self.comp
+
+    def fraction(self) -> float:
+        """How far the current keyframe is (1 while waiting or between keyframes)."""
+        return 1.0 if self.kf is None or self.waiting else self.f / self.n
 
     def bounds(self) -> Bounds:
         if self.kf is None:
@@ -235,7 +265,9 @@ class GetUpEngine:
     """The controller's pure core. `step(frame)` -> (JointRequest, Status)."""
 
     def __init__(self, motions: dict[str, Motion], limits: JointLimits, config: EngineConfig = EngineConfig(),
-                 geometry: ArmGeometry = ArmGeometry(), first_motion: str | None = None) -> None:
+                 geometry: ArmGeometry = ArmGeometry(), first_motion: str | None = None,
+                 body: BodyModel | None = None) -> None:
+        """body: the robot's kinematic model, needed by the balancer (without it, no balancing)."""
         if config.stand_motion not in motions:
             raise ValueError(f"motion set has no {config.stand_motion!r} motion")
         self.motions = motions
@@ -260,6 +292,12 @@ class GetUpEngine:
         if first_motion is not None and first_motion not in motions:
             raise ValueError(f"unknown motion {first_motion!r}")
         self.first_motion = first_motion  # testing aid: the first decision plays this motion
+        self.body = body
+        self.balancer = Balancer(config.balancer_config)
+        self.compensator = Compensator()
+        self.com_foot: np.ndarray | None = None  # the last measured CoM_foot [mm] (None: not balancing)
+        self._q = np.zeros(N_MOTORS)
+        self.done_wait_s = 0.0
 
     # ------------------------------------------------------------------ helpers
     def _obs(self, frame: SensorFrame) -> C.Observation:
@@ -285,7 +323,8 @@ class GetUpEngine:
             mirror = not mirror
         if mirror:
             m = mirrored(m)
-        self.player = Player(m, start, bounds)
+        self.player = self._player(m, start, bounds)
+        self.done_wait_s = 0.0
         self.status.motion = name + (" (mirrored)" if mirror else "")
         self.log_motions.append((self.time, self.status.motion))
 
@@ -309,15 +348,44 @@ class GetUpEngine:
         """Play the stand motion from the last request, easing the stiffness too (no jump after a get-up)."""
         last = self.last
         start = last.angles if last is not None else self.stand_pose
-        self.player = Player(self.motions[self.cfg.stand_motion], self.limits.clip(start),
-                             start_stiffness=None if last is None else last.stiffness)
+        self.player = self._player(self.motions[self.cfg.stand_motion], self.limits.clip(start),
+                                   start_stiffness=None if last is None else last.stiffness)
+
+    def _player(self, motion: Motion, start: np.ndarray, bounds: Bounds | None = None,
+                start_stiffness: np.ndarray | None = None) -> Player:
+        p = Player(motion, start, bounds, start_stiffness)
+        if self.cfg.compensation:
+            p.comp_fn = self._compensate
+        return p
+
+    def _compensate(self, entries: tuple[Entry, ...]) -> np.ndarray:
+        return self.compensator.step(entries, self.history, self._q)
+
+    def _balance(self, frame: SensorFrame, p: Player | None) -> np.ndarray | float:
+        """The balancer's joint offsets for this frame (0 when the keyframe does not balance).
+
+        Between keyframes and after the motion's end (settling), the last keyframe's balance
+        keeps running at its end setpoint, as B-Human's balance-out does."""
+        kf = p.current() if p is not None else None
+        bal = kf.balance if kf is not None and self.cfg.balancer and self.body is not None else None
+        if bal is None:
+            self.com_foot = None
+            off = self.balancer.idle()
+            return off if self.balancer.out.any() else 0.0
+        cf = measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
+        self.com_foot = cf
+        if p.sp_prev is None:
+            p.sp_prev = cf.copy()
+        end = p.sp_end if p.sp_end is not None else np.array(bal.setpoint, float)
+        sp = p.sp_prev + (end - p.sp_prev) * p.fraction()
+        return self.balancer.step(bal, sp, cf)
 
     def _stand_request(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
         if self.player is not None and not self.player.done:
             self.player.step(self._obs(frame))
             if not self.player.done:
-                return self.player.request, self.player.stiffness_now()
-        return self.stand_pose, self.stand_stiffness
+                return self.player.request + self._balance(frame, self.player), self.player.stiffness_now()
+        return self.stand_pose + self._balance(frame, None), self.stand_stiffness
 
     def _help_request(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
         """Soft where the joints are, until someone stands the robot up."""
@@ -372,6 +440,7 @@ class GetUpEngine:
                 runs = min(gap, self.cfg.max_catch_up_frames)
         self.last_frame_no = frame.frame
         self.time = frame.time
+        self._q = frame.q
         req = self.last
         for _ in range(runs):
             self.state_t += FRAME_SECONDS
@@ -391,7 +460,7 @@ class GetUpEngine:
             st.attempt = 0
             if selection.is_upright(frame):
                 # already up: ease into the stand pose (the stand motion), no get-up attempt
-                self.player = Player(self.motions[self.cfg.stand_motion], self.limits.clip(frame.q))
+                self.player = self._player(self.motions[self.cfg.stand_motion], self.limits.clip(frame.q))
                 self._enter("standing")
             else:
                 self._enter("falling")
@@ -419,7 +488,7 @@ class GetUpEngine:
                 return self._stand_request(frame)
             if self.state_t >= self.cfg.settle_timeout_s:
                 return self._next_attempt(frame)
-            return self.player.request, self.player.stiffness_now()
+            return self.player.request + self._balance(frame, self.player), self.player.stiffness_now()
         if st.state == "falling":
             at_rest = np.linalg.norm(frame.gyro) < math.radians(self.cfg.rest_rate_deg_s)
             self.rest_count = self.rest_count + 1 if at_rest else 0
@@ -461,7 +530,10 @@ class GetUpEngine:
             if self._on_feet(frame):
                 self._enter("settling")
                 st.waiting_for = None
-                return p.request, p.stiffness_now()
+                return p.request + self._balance(frame, p), p.stiffness_now()
+            self.done_wait_s += FRAME_SECONDS
+            if self.done_wait_s < self.cfg.on_feet_grace_s:  # one frame of unloaded feet is not a verdict
+                return p.request + self._balance(frame, p), p.stiffness_now()
             self.failed.append(p.motion.name)
             return self._next_attempt(frame)  # the motion left the robot off its feet
         reason = crossing(p.bounds(), frame.torso_pitch, frame.torso_roll)
@@ -476,5 +548,6 @@ class GetUpEngine:
                                     "reason": reason})
             self.failed.append(p.motion.name)
             self._enter("aborting")
+            self.balancer.reset()
             return safe_fall_request(frame.q, frame.torso_pitch, self.cfg.abort)
-        return p.request, p.stiffness_now()
+        return p.request + self._balance(frame, p), p.stiffness_now()

@@ -19,8 +19,13 @@ A motion file (motions/*.yaml, read by the shell, handed here as a dict) holds o
         stiffness: {left_arm: 1.0}  # changes that persist for the rest of the motion
         abort: {pitch: [-80, 50], roll: [-50, 50]}  # bounds at the end of this keyframe
         wait: {until: CONDITION, max: 1.0, cancel: 8}  # wait after it (cancel: null = never)
-        balance: ...                # reserved for the balancer (next issue)
-        compensation: ...           # reserved for joint compensation (next issue)
+        balance:                    # the balancer in this keyframe (balancer.py)
+          setpoint_mm: [x, y]       # CoM_foot setpoint at the keyframe's end
+          pitch: {p: 1, d: 2, p_boost_max: 1, d_boost_max: 0, positive: [phi, theta, psi],
+                  negative: [phi, theta, psi], joints: {LAnklePitch: 1.0, ...}}
+          roll: {...}               # the same for CoM_foot y
+        compensation:               # joint compensation (compensation.py)
+          - {joint: LHipYawPitch, min: 1, max: 10, targets: {LHipPitch: 1.0}, predict: false}
       - if: CONDITION               # ... or an optional block, decided once, before it runs
         then: [keyframes...]
         elif: [{if: CONDITION, then: [...]}, ...]
@@ -39,6 +44,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from . import conditions as C
+from .balancer import Axis, Balance, Boost
+from .compensation import Entry
 from .joints import ARMS, INDEX, LEGS, LIMBS, MOTORS, N_MOTORS, mirror_name, mirror_vector
 from .limits import JointLimits
 
@@ -74,8 +81,9 @@ KEYFRAME_FIELDS = {
               "properties": {"until": {"$ref": "#/definitions/condition"}, "max": {"type": "number", "minimum": 0},
                              "cancel": {"type": ["integer", "null"], "minimum": 1}}},
              "wait after the keyframe until the condition holds"),
-    "balance": ({"type": ["object", "null"]}, "reserved: balancer settings (next issue)"),
-    "compensation": ({"type": ["array", "null"]}, "reserved: joint compensation (next issue)"),
+    "balance": ({"$ref": "#/definitions/balance"}, "the balancer's setpoint, gains and joints (balancer.py)"),
+    "compensation": ({"type": "array", "items": {"$ref": "#/definitions/compensation"}},
+                     "joint compensation entries (compensation.py)"),
 }
 KEYFRAME_REQUIRED = ("duration",)
 DEFAULT_WAIT_MAX = 1.0
@@ -112,8 +120,8 @@ class Keyframe:
     stiffness: np.ndarray  # persisting changes, NaN = unchanged
     abort: Bounds | None = None
     wait: Wait | None = None
-    balance: dict | None = None
-    compensation: list | None = None
+    balance: Balance | None = None
+    compensation: tuple[Entry, ...] = ()
 
     @property
     def frames(self) -> int:
@@ -218,6 +226,105 @@ def _condition(d, ctx: _Ctx, where: str) -> C.Condition:
         raise ctx.err(where, str(e)) from None
 
 
+_BOOST = {"type": "array", "minItems": 3, "maxItems": 3, "items": {"type": "number"},
+          "description": "[phi mm, theta, psi]: boost = min((|e|/|phi|)^theta, psi); phi 0 = off"}
+_AXIS_FIELDS = {"p": {"type": "number", "minimum": 0}, "d": {"type": "number", "minimum": 0},
+                "p_boost_max": {"type": "number", "minimum": 0}, "d_boost_max": {"type": "number", "minimum": 0},
+                "positive": _BOOST, "negative": _BOOST,
+                "joints": {"type": "object", "additionalProperties": {"type": "number"}}}
+_ENTRY_FIELDS = {"joint": {"type": "string"}, "min": {"type": "number"}, "max": {"type": "number"},
+                 "targets": {"type": "object", "additionalProperties": {"type": "number"}},
+                 "predict": {"type": "boolean"}}
+
+
+def _joint_factors(d, ctx: _Ctx, where: str) -> tuple[tuple[str, float], ...]:
+    if not isinstance(d, dict):
+        raise ctx.err(where, "expected a mapping of joint -> factor")
+    out = []
+    for j, f in d.items():
+        if not isinstance(j, str) or j not in INDEX:
+            raise ctx.err(f"{where}.{j}", f"unknown joint {j!r}")
+        if j == "RHipYawPitch":
+            raise ctx.err(f"{where}.{j}", "use LHipYawPitch (one motor)")
+        out.append((j, _number(f, ctx, f"{where}.{j}")))
+    return tuple(out)
+
+
+def _fields(d, allowed, ctx: _Ctx, where: str, what: str) -> dict:
+    if not isinstance(d, dict) or not all(isinstance(k, str) for k in d):
+        raise ctx.err(where, f"expected {what}")
+    unknown = set(d) - set(allowed)
+    if unknown:
+        raise ctx.err(f"{where}.{sorted(unknown)[0]}", f"unknown field (expected {', '.join(allowed)})")
+    return d
+
+
+def _boost(v, ctx: _Ctx, where: str) -> Boost:
+    if not isinstance(v, list) or len(v) != 3:
+        raise ctx.err(where, "expected [phi mm, theta, psi]")
+    phi, theta, psi = (_number(x, ctx, where) for x in v)
+    if theta < 0 or psi < 0:
+        raise ctx.err(where, "theta and psi must be >= 0")
+    return Boost(phi, theta, psi)
+
+
+def _axis(d, ctx: _Ctx, where: str) -> Axis:
+    d = _fields(d, _AXIS_FIELDS, ctx, where, "{p, d, p_boost_max, d_boost_max, positive, negative, joints}")
+    kw = {}
+    for k in ("p", "d", "p_boost_max", "d_boost_max"):
+        if k in d:
+            kw[k] = _number(d[k], ctx, f"{where}.{k}")
+            if kw[k] < 0:
+                raise ctx.err(f"{where}.{k}", "must be >= 0")
+    for k in ("positive", "negative"):
+        if k in d:
+            kw[k] = _boost(d[k], ctx, f"{where}.{k}")
+    kw["joints"] = _joint_factors(d.get("joints", {}), ctx, f"{where}.joints")
+    return Axis(**kw)
+
+
+def _balance(d, ctx: _Ctx, where: str) -> Balance:
+    d = _fields(d, ("setpoint_mm", "pitch", "roll"), ctx, where, "{setpoint_mm: [x, y], pitch: {...}, roll: {...}}")
+    sp = d.get("setpoint_mm")
+    if not isinstance(sp, list) or len(sp) != 2:
+        raise ctx.err(f"{where}.setpoint_mm", "expected [x, y] in mm")
+    x, y = (_number(v, ctx, f"{where}.setpoint_mm") for v in sp)
+    if abs(x) > 300 or abs(y) > 300:
+        raise ctx.err(f"{where}.setpoint_mm", f"[{x}, {y}] mm is not inside a NAO's reach (|x|, |y| <= 300)")
+    return Balance((x, y), _axis(d.get("pitch", {}), ctx, f"{where}.pitch"), _axis(d.get("roll", {}), ctx, f"{where}.roll"))
+
+
+def _compensation(lst, ctx: _Ctx, where: str) -> tuple[Entry, ...]:
+    if not isinstance(lst, list):
+        raise ctx.err(where, "expected a list of {joint, min, max, targets, predict}")
+    out = []
+    for k, d in enumerate(lst):
+        w = f"{where}[{k}]"
+        d = _fields(d, _ENTRY_FIELDS, ctx, w, "{joint, min, max, targets, predict}")
+        for f in ("joint", "max", "targets"):
+            if f not in d:
+                raise ctx.err(w, f"missing field {f!r}")
+        j = d["joint"]
+        if not isinstance(j, str) or j not in INDEX:
+            raise ctx.err(f"{w}.joint", f"unknown joint {j!r}")
+        if j == "RHipYawPitch":
+            raise ctx.err(f"{w}.joint", "use LHipYawPitch (one motor)")
+        lo = _number(d.get("min", 0.0), ctx, f"{w}.min")
+        hi = _number(d["max"], ctx, f"{w}.max")
+        if not (0 <= lo < hi or hi < lo <= 0):
+            raise ctx.err(w, f"expected min and max of one sign with |min| < |max| [deg], got min {lo}, max {hi}")
+        targets = _joint_factors(d["targets"], ctx, f"{w}.targets")
+        if not targets:
+            raise ctx.err(f"{w}.targets", "expected at least one joint")
+        if any(t == j for t, _ in targets):
+            raise ctx.err(f"{w}.targets", f"{j} cannot compensate itself")
+        predict = d.get("predict", False)
+        if not isinstance(predict, bool):
+            raise ctx.err(f"{w}.predict", "expected true or false")
+        out.append(Entry(j, lo, hi, targets, predict))
+    return tuple(out)
+
+
 def _keyframe(d: dict, ctx: _Ctx, where: str, limits: JointLimits | None) -> Keyframe:
     index = ctx.counter
     ctx.counter += 1
@@ -288,8 +395,10 @@ def _keyframe(d: dict, ctx: _Ctx, where: str, limits: JointLimits | None) -> Key
             raise ctx.err(f"{where}.wait.cancel", "expected a positive integer or null")
         wait = Wait(_condition(w["until"], ctx, f"{where}.wait.until"), mx, cancel)
     return Keyframe(name=str(d.get("name", f"kf{index}")), index=index, duration=duration, targets=targets,
-                    off=off, stiffness=stiff, abort=abort, wait=wait, balance=d.get("balance"),
-                    compensation=d.get("compensation"))
+                    off=off, stiffness=stiff, abort=abort, wait=wait,
+                    balance=_balance(d["balance"], ctx, f"{where}.balance") if d.get("balance") is not None else None,
+                    compensation=_compensation(d["compensation"], ctx, f"{where}.compensation")
+                    if d.get("compensation") is not None else ())
 
 
 def _items(lst, ctx: _Ctx, where: str, limits) -> tuple:
@@ -381,6 +490,8 @@ def _mirror_items(items) -> tuple:
             out.append(replace(it, targets=mirror_vector(it.targets), off=_mirror_mask(it.off),
                                stiffness=_mirror_mask(it.stiffness),
                                abort=it.abort.mirrored() if it.abort else None,
+                               balance=it.balance.mirrored() if it.balance else None,
+                               compensation=tuple(e.mirrored() for e in it.compensation),
                                wait=replace(it.wait, until=C.mirror(it.wait.until)) if it.wait else None))
         else:
             out.append(Block(it.index, tuple(Branch(None if b.condition is None else C.mirror(b.condition),
@@ -430,6 +541,13 @@ def json_schema() -> dict:
                        "properties": {k: {"type": "array", "minItems": 2, "maxItems": 2, "items": {"type": "number"}}
                                       for k in ("pitch", "roll")}},
             "condition": {k: v for k, v in C.SCHEMA.items() if k != "$id"},
+            "axis": {"type": "object", "additionalProperties": False, "properties": _AXIS_FIELDS},
+            "balance": {"type": "object", "additionalProperties": False, "required": ["setpoint_mm"],
+                        "properties": {"setpoint_mm": {"type": "array", "minItems": 2, "maxItems": 2,
+                                                       "items": {"type": "number"}},
+                                       "pitch": {"$ref": "#/definitions/axis"}, "roll": {"$ref": "#/definitions/axis"}}},
+            "compensation": {"type": "object", "additionalProperties": False, "required": ["joint", "max", "targets"],
+                             "properties": _ENTRY_FIELDS},
             "keyframe": {"type": "object", "additionalProperties": False, "required": list(KEYFRAME_REQUIRED),
                          "properties": {k: {**s, "description": desc} for k, (s, desc) in KEYFRAME_FIELDS.items()}},
             "block": {"type": "object", "additionalProperties": False, "required": ["if", "then"],

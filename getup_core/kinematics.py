@@ -47,3 +47,147 @@ def hand_position(q: np.ndarray, side: str, g: ArmGeometry = ArmGeometry()) -> n
     pos = np.array([0.0, s * g.shoulder_y, g.shoulder_z]) + R @ np.array([g.upper_arm, s * g.elbow_y, 0.0])
     R = R @ _rot("x", q[INDEX[p + "ElbowYaw"]]) @ _rot("z", q[INDEX[p + "ElbowRoll"]])
     return pos + R @ np.array([g.lower_arm + g.hand_x, 0.0, 0.0])
+
+
+# ------------------------------------------------------------------ whole body: CoM and soles
+def _skew(a: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class BodyModel:
+    """The NAO's kinematic tree and link masses, as arrays for a fast forward pass.
+
+    Built from the robot's figures (`from_figures`, the dict the shell loads from
+    urdf/nao_v5_figures.yaml), so the controller and the simulator share one source of truth
+    without the controller loading the simulator. The tree is stored as its five chains from the
+    torso (head, arms, legs), padded to one depth, and all chains advance together one joint per
+    step: a numpy call per joint would cost a large part of the controller's 10 ms budget share.
+    """
+
+    joints: tuple[tuple[str, ...], ...]  # per chain, the joint names from the torso outwards
+    motor: np.ndarray  # (C, D) index of each joint's angle in the MOTORS vector
+    valid: np.ndarray  # (C, D) 1.0 for a real joint, 0.0 for padding
+    origin: np.ndarray  # (C, D, 3, 1) joint origin in the parent frame [m]
+    K: np.ndarray  # (C, D, 3, 3) skew matrix of the unit axis
+    K2: np.ndarray  # (C, D, 3, 3) K @ K
+    mass: np.ndarray  # (C, D) mass of each joint's child link (0 for padding) [kg]
+    com: np.ndarray  # (C, D, 3, 1) child link CoM in its frame [m]
+    torso_mass: float
+    torso_com: np.ndarray  # (3,)
+    feet: tuple[tuple[int, int], tuple[int, int]]  # (chain, depth) of the left and right foot links
+    sole: np.ndarray  # (2, 4, 3) sole corners in the foot frames (left, right) [m]
+
+    @property
+    def total_mass(self) -> float:
+        return self.torso_mass + float(self.mass.sum())
+
+    @classmethod
+    def from_figures(cls, fig: dict) -> "BodyModel":
+        links = fig["links"]
+        order = [j for j in fig["meta"]["joint_order"] if fig["joints"][j]["child"] in links]
+        chains: list[list[str]] = []
+        for name in order:  # a joint continues the chain whose last child is its parent
+            parent = fig["joints"][name]["parent"]
+            for ch in chains:
+                if fig["joints"][ch[-1]]["child"] == parent:
+                    ch.append(name)
+                    break
+            else:
+                if parent != "torso":
+                    raise ValueError(f"figures: joint {name}: parent {parent} is not a chain end")
+                chains.append([name])
+        C, D = len(chains), max(map(len, chains))
+        motor = np.zeros((C, D), int)
+        valid = np.zeros((C, D))
+        origin = np.zeros((C, D, 3, 1))
+        K = np.zeros((C, D, 3, 3))
+        mass = np.zeros((C, D))
+        com = np.zeros((C, D, 3, 1))
+        where = {}
+        for c, ch in enumerate(chains):
+            for d, name in enumerate(ch):
+                j = fig["joints"][name]
+                a = np.array([float(v) for v in j["axis"]])
+                motor[c, d], valid[c, d] = INDEX[name], 1.0
+                origin[c, d, :, 0] = [float(v) for v in j["origin_xyz"]]
+                K[c, d] = _skew(a / np.linalg.norm(a))
+                mass[c, d] = float(links[j["child"]]["mass"])
+                com[c, d, :, 0] = [float(v) for v in links[j["child"]]["com"]]
+                where[j["child"]] = (c, d)
+        sole = fig["foot_sole"]["chosen"]
+        z = -float(fig["kinematic_lengths"]["FootHeight"])
+        xs = (float(sole["toe_offset_x"]), float(sole["heel_offset_x"]))
+        ys = (float(sole["inner_edge_y"]), float(sole["outer_edge_y"]))
+        left = np.array([[x, y, z] for x in xs for y in ys])
+        right = left * np.array([1.0, -1.0, 1.0])
+        return cls(joints=tuple(tuple(ch) for ch in chains), motor=motor, valid=valid, origin=origin, K=K,
+                   K2=K @ K, mass=mass, com=com, torso_mass=float(links["torso"]["mass"]),
+                   torso_com=np.array([float(v) for v in links["torso"]["com"]]),
+                   feet=(where["l_ankle"], where["r_ankle"]), sole=np.stack([left, right]))
+
+    def frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(R, p): each joint's child frame, rotation (C, D, 3, 3) and origin (C, D, 3, 1), in the
+        torso frame, from MOTORS-ordered angles."""
+        a = q[self.motor] * self.valid
+        s, c = np.sin(a)[..., None, None], np.cos(a)[..., None, None]
+        Rj = np.eye(3) + s * self.K + (1.0 - c) * self.K2
+        C, D = self.valid.shape
+        R = np.empty((C, D, 3, 3))
+        p = np.empty((C, D, 3, 1))
+        Rp = np.broadcast_to(np.eye(3), (C, 3, 3))
+        pp = np.zeros((C, 3, 1))
+        for d in range(D):
+            pp = pp + Rp @ self.origin[:, d]
+            Rp = Rp @ Rj[:, d]
+            R[:, d] = Rp
+            p[:, d] = pp
+        return R, p
+
+    def com_and_soles(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Whole-body CoM (3,) and the 8 sole corners (8, 3), in the torso frame [m]."""
+        R, p = self.frames(q)
+        link = (p + R @ self.com)[..., 0]
+        com = (self.torso_mass * self.torso_com + np.tensordot(self.mass, link, 2)) / self.total_mass
+        (lc, ld), (rc, rd) = self.feet
+        corners = np.concatenate([p[lc, ld, :, 0] + self.sole[0] @ R[lc, ld].T,
+                                  p[rc, rd, :, 0] + self.sole[1] @ R[rc, rd].T])
+        return com, corners
+
+
+def up_from_angles(pitch: float, roll: float) -> np.ndarray:
+    """World up in the torso frame from fused pitch and roll (the inverse of imu_fusion.angles_from_up)."""
+    cr = math.cos(roll)
+    return np.array([-math.sin(pitch) * cr, math.sin(roll), math.cos(pitch) * cr])
+
+
+SUPPORT_TOLERANCE_M = 0.03  # sole corners this close to the lowest one span the support rectangle
+
+
+def com_foot(com: np.ndarray, corners: np.ndarray, up: np.ndarray, forward: np.ndarray,
+             tolerance: float = SUPPORT_TOLERANCE_M) -> np.ndarray:
+    """CoM_foot [mm] (x forward, y left): the CoM projected onto the ground plane minus the centre
+    of the support rectangle, in a ground-parallel frame whose x is `forward` flattened.
+
+    All inputs share one frame: the torso frame with `up` from the IMU (the controller), or the
+    world with up = z (the simulator's truth). The support rectangle is the bounding box of the
+    sole corners within `tolerance` of the lowest one (both soles when both feet are down, one
+    when the other is lifted), as in B-Human's 2019 engine with a tighter band.
+    """
+    u = up / math.sqrt(float(up @ up))
+    x = forward - float(forward @ u) * u
+    x = x / math.sqrt(float(x @ x))
+    y = np.array([u[1] * x[2] - u[2] * x[1], u[2] * x[0] - u[0] * x[2], u[0] * x[1] - u[1] * x[0]])
+    B = np.stack([x, y, u], axis=1)
+    pts = corners @ B
+    h = pts[:, 2]
+    low = pts[h <= h.min() + tolerance]
+    lo, hi = low.min(0), low.max(0)
+    c = com @ B
+    return np.array([1000.0 * (c[0] - (lo[0] + hi[0]) / 2), 1000.0 * (c[1] - (lo[1] + hi[1]) / 2)])
+
+
+def measured_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float) -> np.ndarray:
+    """CoM_foot [mm] from measured joint angles and the fused torso angles."""
+    com, corners = model.com_and_soles(q)
+    return com_foot(com, corners, up_from_angles(pitch, roll), np.array([1.0, 0.0, 0.0]))

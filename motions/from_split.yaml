@@ -13,10 +13,23 @@ keyframes:
     pitch: [-30.0, 50.0]
     roll: [-70.0, 70.0]
   balance:
-    phase: HalfSplitt
-    com_goal_mm: [-20.0, 3.5]
-    pitch_joints: {LAnklePitch: 1.0}
-    roll_joints: {}
+    setpoint_mm: [-20.0, 3.5]
+    pitch:
+      p: 2.0
+      p_boost_max: 5.0
+      d: 0.5
+      d_boost_max: 0.0
+      positive: [30.0, 4.0, 5.0]
+      negative: [-50.0, 4.0, 1.0]
+      joints: {LAnklePitch: 1.0}
+    roll:
+      p: 1.0
+      p_boost_max: 0.0
+      d: 0.5
+      d_boost_max: 0.5
+      positive: [30.0, 2.0, 1.0]
+      negative: [-30.0, 2.0, 1.0]
+      joints: {}
 - name: HalfSplitt_1
   duration: 0.017
   head: [0.0, 29.5]
@@ -28,10 +41,23 @@ keyframes:
     pitch: [-30.0, 50.0]
     roll: [-70.0, 70.0]
   balance:
-    phase: HalfSplitt
-    com_goal_mm: [-20.0, 3.5]
-    pitch_joints: {LAnklePitch: 1.0}
-    roll_joints: {}
+    setpoint_mm: [-20.0, 3.5]
+    pitch:
+      p: 2.0
+      p_boost_max: 5.0
+      d: 0.5
+      d_boost_max: 0.0
+      positive: [30.0, 4.0, 5.0]
+      negative: [-50.0, 4.0, 1.0]
+      joints: {LAnklePitch: 1.0}
+    roll:
+      p: 1.0
+      p_boost_max: 0.0
+      d: 0.5
+      d_boost_max: 0.5
+      positive: [30.0, 2.0, 1.0]
+      negative: [-30.0, 2.0, 1.0]
+      joints: {}
 - name: Splitt_2
   duration: 0.3
   head: [0.0, 0.0]
@@ -52,10 +78,23 @@ keyframes:
     max: 36.0
     targets: {RAnklePitch: 0.5}
   balance:
-    phase: Splitt
-    com_goal_mm: [-10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: -0.5}
-    roll_joints: {}
+    setpoint_mm: [-10.0, 0.0]
+    pitch:
+      p: 4.0
+      p_boost_max: 5.0
+      d: 1.0
+      d_boost_max: 1.0
+      positive: [20.0, 2.0, 3.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: -0.5}
+    roll:
+      p: 1.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-20.0, 2.0, 1.0]
+      joints: {}
 - name: Splitt_3
   duration: 0.1
   head: [0.0, 0.0]
@@ -72,10 +111,23 @@ keyframes:
     max: 15.0
     targets: {LHipPitch: 0.53, LAnkleRoll: 0.53, RAnklePitch: 0.467, RAnkleRoll: -0.53}
   balance:
-    phase: Splitt
-    com_goal_mm: [-10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0}
-    roll_joints: {}
+    setpoint_mm: [-10.0, 0.0]
+    pitch:
+      p: 4.0
+      p_boost_max: 5.0
+      d: 1.0
+      d_boost_max: 1.0
+      positive: [20.0, 2.0, 3.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0}
+    roll:
+      p: 1.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-20.0, 2.0, 1.0]
+      joints: {}
 - name: Splitt_4
   duration: 0.3
   head: [0.0, 0.0]
@@ -96,10 +148,23 @@ keyframes:
     max: 8.0
     targets: {RAnklePitch: 0.52}
   balance:
-    phase: Splitt
-    com_goal_mm: [0.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0}
-    roll_joints: {}
+    setpoint_mm: [0.0, 0.0]
+    pitch:
+      p: 4.0
+      p_boost_max: 5.0
+      d: 1.0
+      d_boost_max: 1.0
+      positive: [20.0, 2.0, 3.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0}
+    roll:
+      p: 1.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-20.0, 2.0, 1.0]
+      joints: {}
 - name: ReduceVel_5
   duration: 0.3
   head: [0.0, 0.0]
@@ -120,10 +185,23 @@ keyframes:
     max: 8.0
     targets: {RAnklePitch: 0.4}
   balance:
-    phase: ReduceVel
-    com_goal_mm: [10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
-    roll_joints: {}
+    setpoint_mm: [10.0, 0.0]
+    pitch:
+      p: 1.0
+      p_boost_max: 1.0
+      d: 2.0
+      d_boost_max: 0.0
+      positive: [15.0, 2.0, 1.0]
+      negative: [-15.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 0.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {}
 - name: Sit_6
   duration: 0.2
   head: [0.0, 0.0]
@@ -144,10 +222,23 @@ keyframes:
     max: 25.0
     targets: {LHipPitch: 0.867, RHipPitch: 0.867}
   balance:
-    phase: Sit
-    com_goal_mm: [10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
-    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+    setpoint_mm: [10.0, 0.0]
+    pitch:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 1.0
+      positive: [30.0, 2.0, 1.0]
+      negative: [-15.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
 - name: Stand_7
   duration: 0.5
   head: [0.0, 0.0]
@@ -164,7 +255,20 @@ keyframes:
     max: 30.0
     targets: {LHipPitch: 0.3, RHipPitch: 0.3}
   balance:
-    phase: Stand
-    com_goal_mm: [10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
-    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+    setpoint_mm: [10.0, 0.0]
+    pitch:
+      p: 0.4
+      p_boost_max: 0.0
+      d: 0.3
+      d_boost_max: 0.0
+      positive: [30.0, 4.0, 1.0]
+      negative: [-30.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 0.0
+      d_boost_max: 0.0
+      positive: [50.0, 4.0, 1.0]
+      negative: [-60.0, 2.0, 1.0]
+      joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}

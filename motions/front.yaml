@@ -139,10 +139,23 @@ keyframes:
     max: 10.0
     targets: {RAnklePitch: 0.5}
   balance:
-    phase: PushingWithArmsFromGround
-    com_goal_mm: [50.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0}
-    roll_joints: {}
+    setpoint_mm: [50.0, 0.0]
+    pitch:
+      p: 2.0
+      p_boost_max: 0.0
+      d: 0.3
+      d_boost_max: 0.0
+      positive: [70.0, 0.0, 0.0]
+      negative: [-50.0, 0.0, 0.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 0.0
+      d_boost_max: 0.0
+      positive: [60.0, 0.0, 0.0]
+      negative: [-50.0, 0.0, 0.0]
+      joints: {}
 - if: {var: torso_pitch, max: 40.0}
   then:
   - name: ReduceVel_6
@@ -155,20 +168,25 @@ keyframes:
     abort:
       pitch: [-60.0, 45.0]
       roll: [-50.0, 50.0]
-    compensation:
-    - joint: HeadYaw
-      min: -15.0
-      max: -10.0
-      targets: {LAnklePitch: -0.7, LAnkleRoll: -0.35}
-    - joint: HeadYaw
-      min: 10.0
-      max: 15.0
-      targets: {RAnklePitch: 0.7, RAnkleRoll: -0.35}
+    compensation: []
     balance:
-      phase: ReduceVel
-      com_goal_mm: [20.0, 0.0]
-      pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
-      roll_joints: {}
+      setpoint_mm: [20.0, 0.0]
+      pitch:
+        p: 1.0
+        p_boost_max: 1.0
+        d: 2.0
+        d_boost_max: 0.0
+        positive: [15.0, 2.0, 1.0]
+        negative: [-15.0, 2.0, 1.0]
+        joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
+      roll:
+        p: 0.0
+        p_boost_max: 0.0
+        d: 0.0
+        d_boost_max: 0.0
+        positive: [60.0, 2.0, 1.0]
+        negative: [-50.0, 2.0, 1.0]
+        joints: {}
   else:
   - name: ReduceVel_7
     duration: 0.3
@@ -185,19 +203,24 @@ keyframes:
       min: 0.0
       max: 20.0
       targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-    - joint: HeadYaw
-      min: -15.0
-      max: -10.0
-      targets: {LAnklePitch: -0.7, LAnkleRoll: -0.35}
-    - joint: HeadYaw
-      min: 10.0
-      max: 15.0
-      targets: {RAnklePitch: 0.7, RAnkleRoll: -0.35}
     balance:
-      phase: ReduceVel
-      com_goal_mm: [0.0, 0.0]
-      pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
-      roll_joints: {}
+      setpoint_mm: [0.0, 0.0]
+      pitch:
+        p: 1.0
+        p_boost_max: 1.0
+        d: 2.0
+        d_boost_max: 0.0
+        positive: [15.0, 2.0, 1.0]
+        negative: [-15.0, 2.0, 1.0]
+        joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
+      roll:
+        p: 0.0
+        p_boost_max: 0.0
+        d: 0.0
+        d_boost_max: 0.0
+        positive: [60.0, 2.0, 1.0]
+        negative: [-50.0, 2.0, 1.0]
+        joints: {}
 - name: ReduceVel_9
   duration: 0.3
   head: [0.0, -15.0]
@@ -213,19 +236,24 @@ keyframes:
     min: 1.0
     max: 30.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-  - joint: HeadYaw
-    min: -15.0
-    max: -10.0
-    targets: {LAnklePitch: -0.7, LAnkleRoll: -0.35}
-  - joint: HeadYaw
-    min: 10.0
-    max: 15.0
-    targets: {RAnklePitch: 0.7, RAnkleRoll: -0.35}
   balance:
-    phase: ReduceVel
-    com_goal_mm: [20.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
-    roll_joints: {}
+    setpoint_mm: [20.0, 0.0]
+    pitch:
+      p: 1.0
+      p_boost_max: 1.0
+      d: 2.0
+      d_boost_max: 0.0
+      positive: [15.0, 2.0, 1.0]
+      negative: [-15.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 0.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {}
 - name: Sit_10
   duration: 0.2
   head: [0.0, 0.0]
@@ -246,10 +274,23 @@ keyframes:
     max: 25.0
     targets: {LHipPitch: 0.75, RHipPitch: 0.75}
   balance:
-    phase: Sit
-    com_goal_mm: [10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
-    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+    setpoint_mm: [10.0, 0.0]
+    pitch:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 1.0
+      positive: [30.0, 2.0, 1.0]
+      negative: [-15.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 1.0
+      d_boost_max: 0.0
+      positive: [60.0, 2.0, 1.0]
+      negative: [-50.0, 2.0, 1.0]
+      joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
 - name: Stand_11
   duration: 0.5
   head: [0.0, 0.0]
@@ -266,7 +307,20 @@ keyframes:
     max: 30.0
     targets: {LHipPitch: 0.6, RHipPitch: 0.6, LHipRoll: 0.167, RHipRoll: -0.167}
   balance:
-    phase: Stand
-    com_goal_mm: [10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
-    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+    setpoint_mm: [10.0, 0.0]
+    pitch:
+      p: 0.4
+      p_boost_max: 0.0
+      d: 0.3
+      d_boost_max: 0.0
+      positive: [30.0, 4.0, 1.0]
+      negative: [-30.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.8, RKneePitch: 0.8}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 0.0
+      d_boost_max: 0.0
+      positive: [50.0, 4.0, 1.0]
+      negative: [-60.0, 2.0, 1.0]
+      joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}

@@ -13,7 +13,20 @@ keyframes:
     pitch: [-25.0, 30.0]
     roll: [-25.0, 30.0]
   balance:
-    phase: Stand
-    com_goal_mm: [10.0, 0.0]
-    pitch_joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.7, RKneePitch: 0.7}
-    roll_joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
+    setpoint_mm: [10.0, 0.0]
+    pitch:
+      p: 0.4
+      p_boost_max: 0.0
+      d: 0.3
+      d_boost_max: 0.0
+      positive: [30.0, 4.0, 1.0]
+      negative: [-30.0, 2.0, 1.0]
+      joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 0.5, RHipPitch: 0.5, LKneePitch: 0.7, RKneePitch: 0.7}
+    roll:
+      p: 0.0
+      p_boost_max: 0.0
+      d: 0.0
+      d_boost_max: 0.0
+      positive: [50.0, 4.0, 1.0]
+      negative: [-60.0, 2.0, 1.0]
+      joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}

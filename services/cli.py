@@ -160,7 +160,7 @@ def cmd_sim(args) -> int:
 def _ablate(args) -> tuple[str, ...]:
     from services.runner import ABLATIONS
 
-    out = tuple(a for a in (args.ablate or []) if a)
+    out = tuple(dict.fromkeys(a.strip() for arg in (args.ablate or []) for a in arg.split(",") if a.strip()))
     for a in out:
         if a not in ABLATIONS:
             raise UsageError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
@@ -208,6 +208,36 @@ def cmd_evaluate(args) -> int:
     out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate)
     summary = {k: v for k, v in out.items() if k != "results"}
     print(json.dumps(summary, indent=2))
+    _write_json(args.json, out)
+    return 0
+
+
+def cmd_setpoints(args) -> int:
+    """The balancer's setpoints from good runs (services/setpoints.py)."""
+    from services import setpoints as SP
+
+    spec = _spec(args)
+    ablate = _ablate(args) if args.ablate else ("balancer",)
+    _motions_ok()
+    if args.trials < 1:
+        raise UsageError(f"--trials {args.trials}: must be at least 1")
+    from services import motion_loader
+    motions = motion_loader.load_dir()
+    names = args.motion.split(",")
+    for n in names:
+        if n not in motions:
+            raise UsageError(f"--motion {n!r}: no such motion (choose from {', '.join(sorted(motions))})")
+    ends, good = SP.collect(spec, args.trials, args.workers, ablate)
+    out = {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "trials": args.trials,
+           "first_attempts_stood": good, "ablate": list(ablate), "shift_mm": args.shift_mm, "motions": {}}
+    for n in names:
+        rows = SP.setpoints(ends, n, args.shift_mm)
+        out["motions"][n] = rows
+        print(f"{n}: setpoints from {good} first attempts that stood")
+        for r in rows:
+            print(f"  {r['keyframe']:32s} n={r['n']:3d}  mean {r['mean']}  setpoint {r['setpoint']}")
+        if args.write and rows:
+            print(f"  wrote {SP.write(n, rows).name}")
     _write_json(args.json, out)
     return 0
 
@@ -344,7 +374,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="one get-up trial: simulator and controller in lockstep, in one process")
     _common_world(p)
-    p.add_argument("--ablate", action="append", default=[], help="switch a method off: conditions")
+    p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="the thesis's figure 6.1 panels")
     p.add_argument("--snapshots", default=None, metavar="DIR")
     p.set_defaults(fn=cmd_run)
@@ -353,7 +383,7 @@ def build_parser() -> argparse.ArgumentParser:
     _common_world(p)
     p.add_argument("--trials", type=int, default=50)
     p.add_argument("--workers", type=int, default=2)
-    p.add_argument("--ablate", action="append", default=[], help="switch a method off: conditions")
+    p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
     p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser("table", help="campaigns as a table: all get-up scenarios on one profile, or a preset")
@@ -363,10 +393,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--randomize", default="none")
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--scenarios", default=None, help="comma-separated subset")
-    p.add_argument("--ablate", action="append", default=[])
+    p.add_argument("--ablate", action="append", default=[], help="balancer,compensation,conditions (any subset)")
     p.add_argument("--out", default="results")
     _solver_arg(p)
     p.set_defaults(fn=cmd_table)
+
+    p = sub.add_parser("setpoints", help="the balancer's CoM_foot setpoints from the first attempts that stood")
+    _common_world(p)
+    p.add_argument("--motion", required=True, help="motion(s) to set, comma-separated (e.g. front_fast)")
+    p.add_argument("--trials", type=int, default=40)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--shift-mm", type=float, default=5.0, help="shift in the direction the CoM moves")
+    p.add_argument("--ablate", action="append", default=[], help="engine for the runs (default: balancer)")
+    p.add_argument("--write", action="store_true", help="write the setpoints into the motion files")
+    p.set_defaults(fn=cmd_setpoints)
 
     p = sub.add_parser("motions", help="check motion files, or print their JSON Schema")
     p.add_argument("action", choices=["check", "schema"])

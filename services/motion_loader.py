@@ -13,7 +13,7 @@ import yaml
 from getup_core.keyframes import Motion, MotionError, check_references, json_schema, parse_motion
 from getup_core.limits import JointLimits
 
-from .sim import figures as F
+from . import figures as F
 
 MOTIONS_DIR = F.ROOT / "motions"
 

@@ -16,14 +16,14 @@ from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
 from getup_core.judging import Judge, JudgeConfig
 from getup_core.keyframes import without_conditions
-from getup_core.kinematics import ArmGeometry
+from getup_core.kinematics import ArmGeometry, BodyModel, measured_com_foot
 
 from . import motion_loader
-from .sim import figures as F
+from . import figures as F
 from .sim import scenarios as S
 from .sim.factory import TrialSpec, build
 
-ABLATIONS = ("conditions",)
+ABLATIONS = ("balancer", "compensation", "conditions")
 MAX_SECONDS = 35.0  # the judge decides sooner: a stand within 20 s, its 1 s hold and the 3 s watch
 
 
@@ -36,6 +36,13 @@ class Trace:
     state: list = field(default_factory=list)
     keyframe: list = field(default_factory=list)
     motion: list = field(default_factory=list)
+    keyframe_name: list = field(default_factory=list)
+    attempt: list = field(default_factory=list)
+    com_foot: list = field(default_factory=list)  # the controller's CoM_foot estimate [mm] (x, y), every frame
+    com_foot_true: list = field(default_factory=list)  # the simulator's [mm], every frame
+    setpoint: list = field(default_factory=list)  # the balancer's interpolated setpoint [mm] or (nan, nan)
+    balance_out: list = field(default_factory=list)  # the balancer's output [deg] per axis (after smoothing)
+    hip_comp: list = field(default_factory=list)  # compensation added to LHipPitch's target [deg]
 
 
 def _failure_class(gt, status) -> str:
@@ -60,8 +67,9 @@ def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None) -
             raise ValueError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
     if "conditions" in ablate:
         motions = {k: without_conditions(m) for k, m in motions.items()}
-    return GetUpEngine(motions, motion_loader.limits(), EngineConfig(), ArmGeometry.from_figures(F.figures()),
-                       first_motion=first_motion)
+    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate)
+    return GetUpEngine(motions, motion_loader.limits(), config, ArmGeometry.from_figures(F.figures()),
+                       first_motion=first_motion, body=BodyModel.from_figures(F.figures()))
 
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
@@ -149,3 +157,12 @@ def _record(trace: Trace, sim, frame, gt, status, engine) -> None:
     trace.state.append(status.state)
     trace.keyframe.append(status.keyframe)
     trace.motion.append(status.motion)
+    trace.keyframe_name.append(status.keyframe_name)
+    trace.attempt.append(status.attempt)
+    body = engine.body
+    trace.com_foot.append(tuple(float(v) for v in measured_com_foot(body, frame.q, frame.torso_pitch, frame.torso_roll)))
+    trace.com_foot_true.append(tuple(float(v) for v in sim.true_com_foot()))
+    trace.setpoint.append(tuple(float(v) for v in engine.balancer.setpoint))
+    trace.balance_out.append(tuple(float(v) for v in engine.balancer.out))
+    p = engine.player
+    trace.hip_comp.append(math.degrees(float(p.comp[INDEX["LHipPitch"]])) if p is not None else 0.0)

@@ -3,7 +3,7 @@ import pybullet as pb
 import pytest
 
 from getup_core.joints import JOINTS, MOTORS
-from services.sim import figures as F
+from services import figures as F
 from services.sim import urdf_gen
 
 

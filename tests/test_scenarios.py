@@ -102,7 +102,7 @@ def test_profiles_build(profile):
     try:
         assert cond.profile == profile
         if profile == "naoqi_effort":
-            from services.sim import figures as F
+            from services import figures as F
             from getup_core.joints import INDEX
             i = INDEX["LKneePitch"]
             assert cond.strength[i] * F.effort("LKneePitch") == pytest.approx(F.joint("LKneePitch")["effort_urdf"])

@@ -45,7 +45,7 @@ import numpy as np
 
 from getup_core.joints import MOTORS, N_MOTORS
 
-from . import figures as F
+from .. import figures as F
 from .profiles import AMBIENT_C, TRANSPORT_DELAY_FRAMES, Condition
 from .thermal import HEAT_LIMIT_TABLE, MotorFigures, Thermal, heat_limit
 

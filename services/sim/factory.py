@@ -77,7 +77,7 @@ def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
     spec.validate()
     ss = np.random.SeedSequence(spec.seed)
     rng_cond, rng_start, rng_noise = (np.random.default_rng(s) for s in ss.spawn(3))
-    from services.sim import figures as F
+    from services import figures as F
 
     cond = draw(spec.profile, rng_cond, list(F.figures()["meta"]["link_order"]))
     if spec.slope_deg is not None:

@@ -143,7 +143,7 @@ def draw(profile: str, rng: np.random.Generator, links: list[str]) -> Condition:
     if profile == "none":
         return c
     if profile == "naoqi_effort":
-        from . import figures as F
+        from .. import figures as F
 
         c.strength = np.array([F.joint(n)["effort_urdf"] / F.effort(n) for n in MOTORS])
         return c

@@ -25,10 +25,11 @@ import pybullet as pb
 from pybullet_utils import bullet_client
 
 from getup_core.imu_fusion import angles_from_up
+from getup_core.kinematics import BodyModel, com_foot
 from getup_core.joints import INDEX, MOTORS
 from getup_core.messages import FRAME_SECONDS, GroundTruth, JointRequest, SensorFrame
 
-from . import figures as F
+from .. import figures as F
 from . import quiet_stdout
 from . import urdf_gen
 from .actuators import ActuatorParams, Actuators
@@ -263,6 +264,7 @@ class Simulator:
         fsr = F.figures()["sensors"]["fsr"]
         self.fsr_box = {side: fsr_box(np.array([fsr[side][k] for k in ("FL", "FR", "RL", "RR")])) for side in ("left", "right")}
         self.foot_links = {"left": self.link_index["l_ankle"], "right": self.link_index["r_ankle"]}
+        self._sole = BodyModel.from_figures(F.figures()).sole
         self.sole_z = -F.figures()["kinematic_lengths"]["FootHeight"]
 
     # ----------------------------------------------------------------- poses
@@ -525,6 +527,18 @@ class Simulator:
                            torso_pitch=pitch, torso_roll=roll, com=self.com() if with_com else np.full(3, np.nan),
                            contact_links=self.contact_links(),
                            torso_angular_velocity=np.array(self._get_base_velocity(self.robot)[1]))
+
+    def true_com_foot(self) -> np.ndarray:
+        """CoM_foot [mm] from Bullet's link poses: the truth the controller's kinematics estimates
+        (same definition, getup_core.kinematics.com_foot; ground plane normal to gravity)."""
+        c = self.client
+        corners = []
+        for side, foot in (("left", 0), ("right", 1)):
+            st = c.getLinkState(self.robot, self.foot_links[side], computeForwardKinematics=True)
+            R = _quat_matrix(st[5])
+            corners.append(np.asarray(st[4]) + self._sole[foot] @ R.T)
+        _, quat = self.torso_pose()
+        return com_foot(self.com(), np.concatenate(corners), self.up, _quat_matrix(quat)[:, 0])
 
     def true_joint_angles(self) -> np.ndarray:
         return self.joint_states()[0]

@@ -33,7 +33,7 @@ import numpy as np
 
 from getup_core.joints import MOTORS
 
-from . import figures as F
+from .. import figures as F
 
 BATTERY_V = 21.6  # V, the NAO's nominal battery voltage (NAO6 datasheet)
 ALPHA_CU = 0.0039  # 1/K, copper's resistance coefficient

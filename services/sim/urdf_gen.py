@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import figures as F
+from .. import figures as F
 
 # Self-collision pairs that must be excluded, and why. Parent-child pairs are excluded by
 # PyBullet's URDF_USE_SELF_COLLISION_EXCLUDE_PARENT. The rest collide (arm vs torso through the

@@ -1,5 +1,8 @@
 """The NAO V5 figures (urdf/nao_v5_figures.yaml), loaded once, and the project's choices on top.
 
+This module imports no pybullet: the controller side (motion loading, kinematics) reads the
+robot from here without loading the simulator.
+
 Everything the simulator knows about the physical robot comes from that file (a copy of the
 sourced figures) plus the few choices made here, each with its reason. The URDF generator and
 the actuator model both read from this module, so a figure is never written down twice.
@@ -13,7 +16,7 @@ from typing import Any
 
 import yaml
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[1]
 FIGURES_PATH = ROOT / "urdf" / "nao_v5_figures.yaml"
 URDF_PATH = ROOT / "urdf" / "nao_v5.urdf"
 
