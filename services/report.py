@@ -72,17 +72,23 @@ class PresetRow:
     target: tuple[float, float] | None = None  # fit: the Wilson 95 % interval of the thesis's figure
     solver: tuple[int, int | None] | None = None
     physics_step: float | None = None
+    pushes: tuple = ()  # (time [s], side) bottle pushes
+    trials: int | None = None  # this row's seeds (default: the preset's)
+    required: tuple = ()  # ((summary key, minimum), ...): what issue 10 requires of the row
 
     def spec(self, seed: int) -> TrialSpec:
         return TrialSpec(scenario=self.scenario, seed=seed, profile=self.profile, slope_deg=self.slope_deg,
-                         slope_dir=self.slope_dir, solver=self.solver, physics_step=self.physics_step)
+                         slope_dir=self.slope_dir, solver=self.solver, physics_step=self.physics_step,
+                         pushes=self.pushes)
 
     @property
     def tag(self) -> str:
         return self.label.replace(" ", "_").replace(",", "").replace("°", "deg").replace("/", "-")
 
 
-ABLATED = ("conditions",)
+ABLATED = ("balancer", "compensation", "conditions")  # the thesis's "without the methods"
+PUSH_SPLIT = ((1.0, "back"),)  # the bottle from behind during from_split (it starts at about 0.3 s)
+PUSH_SIT = ((0.3, "back"),)  # ... and during sit-to-stand
 PRESETS: dict[str, tuple[PresetRow, ...]] = {
     # docs/calibration.md: the calibration (fitted) and the validation (as measured, never fitted)
     "calibration": (
@@ -99,6 +105,31 @@ PRESETS: dict[str, tuple[PresetRow, ...]] = {
         PresetRow("demo front", "front", "demo", "validation", "FrontFast 74/84 per attempt"),
         PresetRow("demo back", "back", "demo", "validation", "Back 78/82 per attempt"),
     ),
+    # issue 10 item 7: the methods on the calibrated robots (README), with the ablation
+    "methods": (
+        PresetRow("lab front", "front", "lab", "required", "FrontFast 20/20", required=(("first_attempt_rate", 0.95),)),
+        PresetRow("lab back", "back", "lab", "required", "Back 20/20", required=(("first_attempt_rate", 0.95),)),
+        PresetRow("lab front, all three ablated", "front", "lab", "ablation", "FrontFast 11/20", ABLATED),
+        PresetRow("lab back, all three ablated", "back", "lab", "ablation", "Back 13/20", ABLATED),
+        PresetRow("lab front, balancer ablated", "front", "lab", "ablation", "-", ("balancer",)),
+        PresetRow("lab back, balancer ablated", "back", "lab", "ablation", "-", ("balancer",)),
+        PresetRow("lab front, compensation ablated", "front", "lab", "ablation", "-", ("compensation",)),
+        PresetRow("lab back, compensation ablated", "back", "lab", "ablation", "-", ("compensation",)),
+        PresetRow("lab front, conditions ablated", "front", "lab", "ablation", "-", ("conditions",)),
+        PresetRow("lab back, conditions ablated", "back", "lab", "ablation", "-", ("conditions",)),
+        PresetRow("demo front", "front", "demo", "required", "FrontFast 74/84 per attempt", required=(("per_attempt_rate", 0.95), ("within_2_rate", 0.99))),
+        PresetRow("demo back", "back", "demo", "required", "Back 78/82 per attempt", required=(("per_attempt_rate", 0.95), ("within_2_rate", 0.99))),
+        PresetRow("dr front", "front", "dr", "required", "-", required=(("first_attempt_rate", 0.95),)),
+        PresetRow("dr back", "back", "dr", "required", "-", required=(("first_attempt_rate", 0.95),)),
+        PresetRow("lab split, bottle from behind", "split", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SPLIT, trials=40),
+        PresetRow("lab split, bottle, all three ablated", "split", "lab", "ablation", "-", ABLATED, pushes=PUSH_SPLIT, trials=40),
+        PresetRow("lab sitting, bottle from behind", "sitting", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SIT, trials=40),
+        PresetRow("lab sitting, bottle, all three ablated", "sitting", "lab", "ablation", "-", ABLATED, pushes=PUSH_SIT, trials=40),
+        PresetRow("lab front 0.7° downhill", "front", "lab", "required", "FrontFast 1/6", required=(("first_attempt_rate", 0.90),), slope_deg=0.7, slope_dir="downhill"),
+        PresetRow("lab front 0.7° uphill", "front", "lab", "required", "FrontFast 6/6", required=(("success_rate", 0.95),), slope_deg=0.7, slope_dir="uphill"),
+        PresetRow("lab back 2.1° uphill", "back", "lab", "required", "Back 3/8", required=(("first_attempt_rate", 0.85),), slope_deg=2.1, slope_dir="uphill"),
+        PresetRow("lab back 2.1° downhill", "back", "lab", "required", "Back 7/8", required=(("success_rate", 0.95),), slope_deg=2.1, slope_dir="downhill"),
+    ),
     # issue 9 item 7: the calibration's rates must not depend on the numerics
     "numerics": (
         PresetRow("front, default numerics", "front", "lab", "validation", "-", ABLATED),
@@ -112,11 +143,15 @@ PRESETS: dict[str, tuple[PresetRow, ...]] = {
         PresetRow("back, --physics-step 0.001", "back", "lab", "validation", "-", ABLATED, physics_step=0.001),
     ),
 }
-PRESET_DEFAULTS = {"calibration": (100, 9000), "numerics": (40, 9000)}
+PRESET_DEFAULTS = {"calibration": (100, 9000), "numerics": (40, 9000), "methods": (100, 9000)}
 
 PRESET_HEADER = ("| row | thesis | first attempt | 95 % CI | target | per attempt | trials stood | fell after standing "
                  "| failed attempts by class |")
 PRESET_RULE = "|---|---|---|---|---|---|---|---|---|"
+
+
+REQUIRED_LABELS = {"first_attempt_rate": "first", "per_attempt_rate": "per attempt", "within_2_rate": "within 2",
+                   "success_rate": "trials"}
 
 
 def preset_row(row: PresetRow, r: dict) -> str:
@@ -125,6 +160,10 @@ def preset_row(row: PresetRow, r: dict) -> str:
     if row.target is not None:
         ok = row.target[0] <= r["first_attempt_rate"] <= row.target[1]
         target = f"{row.target[0]:.2f}-{row.target[1]:.2f} {'met' if ok else 'NOT met'}"
+    if row.required:
+        vals = {**r, "within_2_rate": r["success_within_2_attempts"] / r["trials"]}
+        target = "; ".join(f"{REQUIRED_LABELS[k]} >= {v:.2f} {'met' if vals[k] >= v else 'NOT met'}"
+                           for k, v in row.required)
     classes = ", ".join(f"{k} {v}" for k, v in sorted(r["failure_classes"].items(), key=lambda kv: -kv[1])) or "-"
     return (f"| {row.label} | {row.thesis} | {r['first_attempt_successes']}/{r['trials']} ({r['first_attempt_rate']:.2f}) | "
             f"{_ci(r['first_attempt_ci95'])} | {target} | {stood}/{r['attempts_total']} ({r['per_attempt_rate']:.2f}) | "
@@ -142,7 +181,8 @@ def preset_table(name: str, trials: int | None = None, seed: int | None = None, 
     folder.mkdir(parents=True, exist_ok=True)
     lines = [PRESET_HEADER, PRESET_RULE]
     for row in rows:
-        r = evaluate(row.spec(seed), trials, workers=workers, ablate=row.ablate)
+        n = row.trials if row.trials and trials == d_trials else trials
+        r = evaluate(row.spec(seed), n, workers=workers, ablate=row.ablate)
         (folder / f"{row.tag}.json").write_text(json.dumps(r, indent=1) + "\n")
         lines.append(preset_row(row, r))
     text = "\n".join(lines) + "\n"
