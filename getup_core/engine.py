@@ -69,6 +69,7 @@ class EngineConfig:
     help_stiffness: float = 0.1
     stand_motion: str = "stand"
     max_catch_up_frames: int = 25  # lost frames caught up at most (a longer gap is counted, not replayed)
+    aborts: bool = True  # False: bounds are checked and reported (`crossing`) but never abort (bound studies)
     balancer: bool = True  # the CoM_foot PID (needs a BodyModel); False = ablated
     compensation: bool = True  # joint compensation; False = ablated
     balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
@@ -298,6 +299,7 @@ class GetUpEngine:
         self.com_foot: np.ndarray | None = None  # the last measured CoM_foot [mm] (None: not balancing)
         self._q = np.zeros(N_MOTORS)
         self.done_wait_s = 0.0
+        self.crossing: str | None = None  # "motion/keyframe: reason" when the torso is outside this frame's bounds
 
     # ------------------------------------------------------------------ helpers
     def _obs(self, frame: SensorFrame) -> C.Observation:
@@ -538,6 +540,9 @@ class GetUpEngine:
             return self._next_attempt(frame)  # the motion left the robot off its feet
         reason = crossing(p.bounds(), frame.torso_pitch, frame.torso_roll)
         kf = p.current()
+        self.crossing = None if reason is None else f"{p.motion.name}/{kf.name if kf else '-'}: {reason}"
+        if not self.cfg.aborts:
+            reason = None
         st.keyframe = kf.index if kf else None
         st.keyframe_name = kf.name if kf else None
         st.waiting_for = p.waiting_for()

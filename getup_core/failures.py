@@ -122,7 +122,7 @@ def classify(records: list[Record], outcome: str) -> str:
     if _stuck(records):
         return "stuck_joint"
     lag = lags(records)
-    if _arm_error(records, lag, lambda r: _motion_is(r, "back", "arm_stretched")
+    if _arm_error(records, lag, lambda r: _motion_is(r, "back", "arm_stretched_back")
                   and not (r.keyframe or "").startswith(("BackSitUp", "Splitt")), ARM_CAUGHT_ERROR, ARM_CAUGHT_FRAMES):
         return "arm_caught"
     if _arm_error(records, lag, lambda r: _motion_is(r, "front_fast", "front") and (r.keyframe or "").startswith("ArmPushing")

@@ -9,7 +9,8 @@
 | split | abs(pitch) < 50, abs(roll) < 35 deg, hip yaw-pitch < -40 deg (legs spread) | split_entry (sit-up momentum), then from_split |
 | side | abs(roll) > 50 deg | side_roll (mirrored when lying on the left side) |
 | prone_on_arm | pitch > 45 deg and a hand under the chest (abs(y) < 7 cm in the torso frame) | lying_on_arm (mirrored for the right arm), then front_fast |
-| supine_arm_stretched | pitch < -45 deg and a shoulder pitch < -30 deg (arm above the head) | arm_stretched (mirrored for the right arm), then back |
+| prone_arm_stretched | pitch > 45 deg, no hand under the chest, a shoulder pitch < -30 deg (arm above the head) | arm_stretched (the thesis's ArmStretched; mirrored for the right arm), then front_fast |
+| supine_arm_stretched | pitch < -45 deg and a shoulder pitch < -30 deg (arm above the head) | arm_stretched_back (mirrored for the right arm), then back |
 | prone | pitch >= 0 otherwise | front_fast; front after a failed front_fast |
 | supine | pitch < 0 otherwise | back (-> from_split -> stand) |
 """
@@ -28,6 +29,7 @@ D = math.radians
 UPRIGHT_TILT, SIT_TILT, SPLIT_PITCH, SIDE_ROLL = D(20), D(35), D(50), D(50)
 FEET_LOADED_N = 15.0
 HAND_UNDER_CHEST_Y = 0.07
+ARM_STRETCHED_SHOULDER_DEG = -30.0  # a shoulder pitch below this: the arm is above the head
 
 
 @dataclass(frozen=True)
@@ -71,15 +73,19 @@ def classify(frame: SensorFrame, geometry: ArmGeometry = ArmGeometry()) -> tuple
             hand = hand_position(q, side, geometry)
             if abs(hand[1]) < HAND_UNDER_CHEST_Y and hand[0] > 0.0:
                 return "prone_on_arm", side == "right"
+        for side, name in (("left", "LShoulderPitch"), ("right", "RShoulderPitch")):
+            if q[INDEX[name]] < D(ARM_STRETCHED_SHOULDER_DEG):
+                return "prone_arm_stretched", side == "right"
     if p < D(-45):
         for side, name in (("left", "LShoulderPitch"), ("right", "RShoulderPitch")):
-            if q[INDEX[name]] < D(-30):
+            if q[INDEX[name]] < D(ARM_STRETCHED_SHOULDER_DEG):
                 return "supine_arm_stretched", side == "right"
     return ("prone", False) if p >= 0 else ("supine", False)
 
 
 MOTION_FOR = {"upright": "stand", "sitting": "sit_to_stand", "split": "split_entry", "side": "side_roll",
-              "prone_on_arm": "lying_on_arm", "supine_arm_stretched": "arm_stretched",
+              "prone_on_arm": "lying_on_arm", "prone_arm_stretched": "arm_stretched",
+              "supine_arm_stretched": "arm_stretched_back",
               "prone": "front_fast", "supine": "back"}
 
 

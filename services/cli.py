@@ -179,8 +179,8 @@ def _motions_ok() -> None:
 
 def cmd_run(args) -> int:
     """One trial, simulator and controller in lockstep in this process."""
-    from services.plot import plot_trace
-    from services.runner import Trace, run_trial
+    from services.plot import plot_traces
+    from services.runner import ABLATIONS, Trace, run_trial
 
     spec = _spec(args)
     ablate = _ablate(args)
@@ -188,8 +188,15 @@ def cmd_run(args) -> int:
     trace = Trace() if args.plot else None
     result = run_trial(spec, ablate=ablate, trace=trace, snapshots=args.snapshots)
     if args.plot:
-        plot_trace(trace, args.plot, title=f"{spec.scenario} seed {spec.seed} ({spec.profile})"
-                   + (f", ablated: {', '.join(ablate)}" if ablate else ""))
+        def label(abl, r):
+            first = r["attempt_outcomes"][0]["outcome"] if r["attempt_outcomes"] else "-"
+            return (f"ablated: {', '.join(abl)}" if abl else "with the methods") + f" (first attempt: {first})"
+        columns = [(trace, label(ablate, result))]
+        if set(ablate) != set(ABLATIONS):  # side by side: the same robot without the methods
+            off = Trace()
+            r_off = run_trial(spec, ablate=ABLATIONS, trace=off)
+            columns.append((off, label(ABLATIONS, r_off)))
+        plot_traces(columns, args.plot, title=f"{spec.scenario} seed {spec.seed} ({spec.profile})")
     print(json.dumps(result, indent=2))
     _write_json(args.json, result)
     return 0
@@ -238,6 +245,21 @@ def cmd_setpoints(args) -> int:
             print(f"  {r['keyframe']:32s} n={r['n']:3d}  mean {r['mean']}  setpoint {r['setpoint']}")
         if args.write and rows:
             print(f"  wrote {SP.write(n, rows).name}")
+    _write_json(args.json, out)
+    return 0
+
+
+def cmd_bounds(args) -> int:
+    """How the abort bounds separate attempts that stood from those that failed (services/abort_bounds.py)."""
+    from services import abort_bounds as AB
+
+    spec = _spec(args)
+    ablate = _ablate(args)
+    _motions_ok()
+    if args.trials < 1:
+        raise UsageError(f"--trials {args.trials}: must be at least 1")
+    out = AB.study(spec, args.trials, args.workers, ablate)
+    print(AB.format_table(out), end="")
     _write_json(args.json, out)
     return 0
 
@@ -314,6 +336,9 @@ def cmd_bench(args) -> int:
     elif args.what == "thermal":
         from services import bench_robot
         out = bench_robot.bench_thermal()
+    elif args.what == "kinematics":
+        from services import bench_kinematics
+        out = bench_kinematics.run()
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
     print(json.dumps(out, indent=2))
@@ -375,7 +400,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("run", help="one get-up trial: simulator and controller in lockstep, in one process")
     _common_world(p)
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
-    p.add_argument("--plot", default=None, metavar="FILE.png", help="the thesis's figure 6.1 panels")
+    p.add_argument("--plot", default=None, metavar="FILE.png",
+                   help="the thesis's figure 6.1 panels, beside the same trial without the methods")
     p.add_argument("--snapshots", default=None, metavar="DIR")
     p.set_defaults(fn=cmd_run)
 
@@ -408,6 +434,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--write", action="store_true", help="write the setpoints into the motion files")
     p.set_defaults(fn=cmd_setpoints)
 
+    p = sub.add_parser("bounds", help="the abort bounds against data: false aborts and missed falls (aborts off)")
+    _common_world(p)
+    p.add_argument("--trials", type=int, default=100)
+    p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--ablate", action="append", default=[], help="balancer,compensation,conditions (any subset)")
+    p.set_defaults(fn=cmd_bounds)
+
     p = sub.add_parser("motions", help="check motion files, or print their JSON Schema")
     p.add_argument("action", choices=["check", "schema"])
     p.add_argument("files", nargs="*", help="motion files (default: motions/*.yaml)")
@@ -415,7 +448,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(fn=cmd_motions)
 
     p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
-    p.add_argument("what", choices=["sim", "physics", "controller", "servo", "thermal"])
+    p.add_argument("what", choices=["sim", "physics", "controller", "servo", "thermal", "kinematics"])
     p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim)")
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
     p.add_argument("--json", default=None, metavar="FILE")

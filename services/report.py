@@ -10,7 +10,7 @@ from pathlib import Path
 from .evaluate import evaluate
 from .sim.factory import TrialSpec
 
-SCENARIOS = ("front", "back", "side-left", "side-right", "front-on-arm", "back-arm-stretched", "split", "sitting",
+SCENARIOS = ("front", "back", "side-left", "side-right", "front-on-arm", "front-arm-stretched", "back-arm-stretched", "split", "sitting",
              "fall-front", "fall-back")
 
 

@@ -43,6 +43,7 @@ class Trace:
     setpoint: list = field(default_factory=list)  # the balancer's interpolated setpoint [mm] or (nan, nan)
     balance_out: list = field(default_factory=list)  # the balancer's output [deg] per axis (after smoothing)
     hip_comp: list = field(default_factory=list)  # compensation added to LHipPitch's target [deg]
+    crossing: list = field(default_factory=list)  # "motion/keyframe: reason" where the torso was outside the bounds
 
 
 def _failure_class(gt, status) -> str:
@@ -60,21 +61,23 @@ def _failure_class(gt, status) -> str:
     return "not_stable"
 
 
-def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None) -> GetUpEngine:
+def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None, aborts: bool = True) -> GetUpEngine:
     motions = motion_loader.load_dir()
     for a in ablate:
         if a not in ABLATIONS:
             raise ValueError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
     if "conditions" in ablate:
         motions = {k: without_conditions(m) for k, m in motions.items()}
-    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate)
+    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate, aborts=aborts)
     return GetUpEngine(motions, motion_loader.limits(), config, ArmGeometry.from_figures(F.figures()),
                        first_motion=first_motion, body=BodyModel.from_figures(F.figures()))
 
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
-              snapshots: str | None = None, max_seconds: float = MAX_SECONDS, first_motion: str | None = None) -> dict:
-    engine = load_engine(ablate, first_motion)
+              snapshots: str | None = None, max_seconds: float = MAX_SECONDS, first_motion: str | None = None,
+              aborts: bool = True) -> dict:
+    """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py)."""
+    engine = load_engine(ablate, first_motion, aborts)
     sim, start, cond = build(spec)
     limits = engine.limits
     sc = S.get(spec.scenario)
@@ -164,5 +167,6 @@ def _record(trace: Trace, sim, frame, gt, status, engine) -> None:
     trace.com_foot_true.append(tuple(float(v) for v in sim.true_com_foot()))
     trace.setpoint.append(tuple(float(v) for v in engine.balancer.setpoint))
     trace.balance_out.append(tuple(float(v) for v in engine.balancer.out))
+    trace.crossing.append(engine.crossing if status.state == "getting_up" else None)
     p = engine.player
     trace.hip_comp.append(math.degrees(float(p.comp[INDEX["LHipPitch"]])) if p is not None else 0.0)

@@ -18,7 +18,7 @@ CLI = [sys.executable, "-m", "services.cli"]
     (["play", "--scenario", "standing"], "choose a lying or falling scenario"),
     (["play", "--randomize", "worn"], "unknown randomization profile 'worn'"),
     (["play", "--walk-seconds", "-1"], "--walk-seconds -1: must be within"),
-    (["table", "--preset", "everything"], "--preset 'everything': choose from calibration, numerics"),
+    (["table", "--preset", "everything"], "--preset 'everything': choose from calibration, methods, numerics"),
 ])
 def test_bad_input_one_line_exit_2(argv, needle):
     assert_one_line_error(argv, needle)

@@ -27,7 +27,9 @@ def engine(**kw):
     (dict(pitch_deg=0, roll_deg=88, feet=0), "side", "side_roll"),
     (dict(pitch_deg=92, feet=0, q=pose(LShoulderPitch=40, LShoulderRoll=-18, LElbowYaw=-60, LElbowRoll=-65,
                                           RShoulderPitch=90, RShoulderRoll=-14)), "prone_on_arm", "lying_on_arm"),
-    (dict(pitch_deg=-90, feet=0, q=pose(LShoulderPitch=-100, RShoulderPitch=90)), "supine_arm_stretched", "arm_stretched"),
+    (dict(pitch_deg=-90, feet=0, q=pose(LShoulderPitch=-100, RShoulderPitch=90)), "supine_arm_stretched", "arm_stretched_back"),
+    (dict(pitch_deg=90, feet=0, q=pose(LShoulderPitch=-100, LShoulderRoll=15, RShoulderPitch=90, RShoulderRoll=-14)),
+     "prone_arm_stretched", "arm_stretched"),
     (dict(pitch_deg=91, feet=0, q=pose(LShoulderPitch=90, RShoulderPitch=90, LShoulderRoll=14, RShoulderRoll=-14)), "prone", "front_fast"),
     (dict(pitch_deg=-89, feet=0, q=pose(LShoulderPitch=90, RShoulderPitch=90, LShoulderRoll=14, RShoulderRoll=-14)), "supine", "back"),
 ])
@@ -211,3 +213,23 @@ def test_duplicated_frames_are_answered_with_the_last_request_and_lost_frames_ar
     r2, st = gappy.step(frame(pitch_deg=-90, feet=0, t=0.44, n=44))  # frames 30-43 lost
     assert st.lost_frames == 14
     assert np.allclose(r1.angles, r2.angles) and np.allclose(r1.stiffness, r2.stiffness)
+
+
+def test_a_motion_that_ends_during_an_fsr_dip_settles_instead_of_starting_a_new_attempt():
+    """At the end of sit_to_stand the feet read unloaded for a few frames (the robot rocks): the
+    engine waits up to on_feet_grace_s for loaded feet before it calls the motion a failure."""
+    e = GetUpEngine(MOTIONS, motion_loader.limits(), EngineConfig(), first_motion="sit_to_stand")
+    sit = pose(LKneePitch=120, RKneePitch=120, LHipPitch=-50, RHipPitch=-50)
+    n = 0
+    e.step(frame(pitch_deg=10, q=sit, feet=0, n=n))  # not upright: falling ... at rest: the forced motion
+    while e.status.state != "getting_up":
+        n += 1
+        e.step(frame(pitch_deg=10, q=sit, feet=0, n=n, t=n * 0.01))
+    attempt = e.status.attempt
+    end = n + sum(k.frames for k in MOTIONS["sit_to_stand"].keyframes())  # the motion's last frame
+    while e.status.state == "getting_up" and n < 400:
+        n += 1
+        feet = 0.0 if end - 1 <= n <= end + 8 else 30.0  # unloaded for 10 frames around the end
+        e.step(frame(pitch_deg=2, q=pose(**STAND_LEGS), feet=feet, n=n, t=n * 0.01))
+    assert e.status.state == "settling", e.status
+    assert e.status.attempt == attempt

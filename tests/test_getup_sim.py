@@ -19,3 +19,14 @@ def test_ablated_run_still_reports_honestly():
     r = run_trial(TrialSpec(scenario="back", seed=7), ablate=("conditions",))
     assert r["ablate"] == ["conditions"]
     assert isinstance(r["success"], bool) and r["limit_violations"] == 0
+
+
+def test_a_lab_robot_stands_with_the_methods_and_fails_without_them():
+    """Seed 9015 of `lab` (a HipYawPitch at 77 % on a new turf): the first attempt stands with the
+    balancer, compensation and conditions, and fails without them (judged by ground truth)."""
+    spec = TrialSpec(scenario="front", seed=9015, profile="lab")
+    on = run_trial(spec, max_seconds=9.0)
+    off = run_trial(spec, ablate=("balancer", "compensation", "conditions"), max_seconds=9.0)
+    assert on["attempt_outcomes"][0]["outcome"] == "stood", on["attempt_outcomes"]
+    assert off["attempt_outcomes"][0]["outcome"] != "stood", off["attempt_outcomes"]
+    assert off["attempt_outcomes"][0]["failure_class"] in ("hip_lag", "other", "tipped_back", "arm_not_forward")

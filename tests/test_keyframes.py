@@ -158,6 +158,26 @@ BAD = [
     (motion([kf(0.1, left_leg=[10, 0, 0, 0, 0, 0], right_leg=[5, 0, 0, 0, 0, 0])]), "must equal LHipYawPitch"),
     ({"name": "m", "keyframes": [kf()], "colour": "red"}, "motion: unknown field 'colour'"),
     ({"name": "m"}, "motion: missing field 'keyframes'"),
+    (motion([kf(0.1, balance={"setpoint_mm": [0, 0], "pitch": {"p": "high"}})]), "keyframe 0.balance.pitch.p: expected a number"),
+    (motion([kf(0.1, balance={"pitch": {"p": 1}})]), "keyframe 0.balance.setpoint_mm: expected [x, y] in mm"),
+    (motion([kf(0.1, balance={"setpoint_mm": [0, 900]})]), "keyframe 0.balance.setpoint_mm: [0.0, 900.0] mm is not inside"),
+    (motion([kf(0.1, balance={"setpoint_mm": [0, 0], "pitch": {"joints": {"LAnkle": 1}}})]),
+     "keyframe 0.balance.pitch.joints.LAnkle: unknown joint 'LAnkle'"),
+    (motion([kf(0.1, balance={"setpoint_mm": [0, 0], "roll": {"positive": [10, -1, 1]}})]),
+     "keyframe 0.balance.roll.positive: theta and psi must be >= 0"),
+    (motion([kf(0.1, balance={"setpoint_mm": [0, 0], "yaw": {}})]), "keyframe 0.balance.yaw: unknown field"),
+    (motion([kf(0.1, balance="on")]), "keyframe 0.balance: expected {setpoint_mm"),
+    (motion([kf(0.1, compensation={"joint": "LHipPitch"})]), "keyframe 0.compensation: expected a list"),
+    (motion([kf(0.1, compensation=[{"joint": "LHipYawPitch", "min": 5, "max": 2, "targets": {"LHipPitch": 1}}])]),
+     "keyframe 0.compensation[0]: expected min and max of one sign with |min| < |max|"),
+    (motion([kf(0.1, compensation=[{"joint": "LHipYawPitch", "max": 10, "targets": {}}])]),
+     "keyframe 0.compensation[0].targets: expected at least one joint"),
+    (motion([kf(0.1, compensation=[{"joint": "RHipYawPitch", "max": 10, "targets": {"LHipPitch": 1}}])]),
+     "keyframe 0.compensation[0].joint: use LHipYawPitch"),
+    (motion([kf(0.1, compensation=[{"joint": "LHipPitch", "max": 10, "targets": {"LHipPitch": 1}}])]),
+     "keyframe 0.compensation[0].targets: LHipPitch cannot compensate itself"),
+    (motion([kf(0.1, compensation=[{"joint": "LHipPitch", "max": 10, "targets": {"LKneePitch": 1}, "predict": "yes"}])]),
+     "keyframe 0.compensation[0].predict: expected true or false"),
 ]
 
 
@@ -192,7 +212,7 @@ def test_bad_file_never_replaces_a_good_set(tmp_path):
 def test_shipped_motions_load_and_schema_is_current():
     import json
     motions = motion_loader.load_dir()
-    for name in ("front_fast", "front", "back", "from_split", "lying_on_arm", "arm_stretched", "side_roll",
+    for name in ("front_fast", "front", "back", "from_split", "lying_on_arm", "arm_stretched", "arm_stretched_back", "side_roll",
                  "sit_to_stand", "stand", "split_entry"):
         assert name in motions
     committed = json.loads((motion_loader.MOTIONS_DIR / "schema.json").read_text())
@@ -207,6 +227,25 @@ def test_mirroring_twice_is_identity_and_swaps_sides():
     assert b.targets[INDEX["RShoulderPitch"]] == pytest.approx(a.targets[INDEX["LShoulderPitch"]])
     back = mirrored(mm).keyframes()[0]
     assert np.allclose(np.nan_to_num(back.targets), np.nan_to_num(a.targets))
+
+
+def test_mirroring_carries_balance_and_compensation():
+    m = motion_loader.load_dir()["from_split"]
+    mm = mirrored(m)
+    for a, b in zip(m.keyframes(), mm.keyframes()):
+        assert (a.balance is None) == (b.balance is None)
+        assert len(a.compensation) == len(b.compensation)
+        if a.balance is not None:
+            assert b.balance == a.balance.mirrored()
+            assert b.balance.setpoint == (a.balance.setpoint[0], -a.balance.setpoint[1])
+        for ea, eb in zip(a.compensation, b.compensation):
+            assert eb == ea.mirrored()
+    split = [k for k in mm.keyframes() if k.name == "Splitt_4"][0]
+    entry = [e for e in split.compensation if e.joint == "LHipPitch"][0]  # RHipPitch's entry, mirrored
+    assert dict(entry.targets) == {"LAnklePitch": 0.52}
+    back = mirrored(mm)
+    assert [k.balance for k in back.keyframes()] == [k.balance for k in m.keyframes()]
+    assert [k.compensation for k in back.keyframes()] == [k.compensation for k in m.keyframes()]
 
 
 def test_ablation_removes_waits_and_optional_blocks():

@@ -17,6 +17,7 @@ EXPECTED = {  # scenario -> (orientation class, torso height range [m])
     "side-left": ("left", (0.0, 0.15)),
     "side-right": ("right", (0.0, 0.15)),
     "front-on-arm": ("front", (0.0, 0.15)),
+    "front-arm-stretched": ("front", (0.0, 0.12)),
     "back-arm-stretched": ("back", (0.0, 0.12)),
     "fall-front": ("front", (0.0, 0.12)),
     "fall-back": ("back", (0.0, 0.12)),

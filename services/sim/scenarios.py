@@ -111,6 +111,8 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
         0, 90, "right"),
     _lying("front-on-arm", "prone, the left arm trapped under the chest after a dive", pose_vector(
         larm=(40, -18, -60, -65, 0, 0), rarm=(90, -14, 0, 5, 90, 0)), 90, 0, "front"),
+    _lying("front-arm-stretched", "prone, the left arm stretched out above the head after a dive", pose_vector(
+        larm=(-100, 15, 0, -5, -90, 0), rarm=(90, -14, 0, 5, 90, 0)), 90, 0, "front"),
     _lying("back-arm-stretched", "supine, the left arm stretched out above the head after a dive", pose_vector(
         larm=(-100, 15, 0, -5, -90, 0), rarm=(90, -14, 0, 5, 90, 0)), -90, 0, "back"),
     Scenario("fall-front", "standing, pushed over forwards (hit on the back)", STAND, 0, 0,

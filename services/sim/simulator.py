@@ -528,17 +528,20 @@ class Simulator:
                            contact_links=self.contact_links(),
                            torso_angular_velocity=np.array(self._get_base_velocity(self.robot)[1]))
 
-    def true_com_foot(self) -> np.ndarray:
-        """CoM_foot [mm] from Bullet's link poses: the truth the controller's kinematics estimates
-        (same definition, getup_core.kinematics.com_foot; ground plane normal to gravity)."""
+    def true_sole_corners(self) -> np.ndarray:
+        """The 8 sole corners (left foot first) in the world [m], from Bullet's foot link poses."""
         c = self.client
         corners = []
         for side, foot in (("left", 0), ("right", 1)):
             st = c.getLinkState(self.robot, self.foot_links[side], computeForwardKinematics=True)
-            R = _quat_matrix(st[5])
-            corners.append(np.asarray(st[4]) + self._sole[foot] @ R.T)
+            corners.append(np.asarray(st[4]) + self._sole[foot] @ _quat_matrix(st[5]).T)
+        return np.concatenate(corners)
+
+    def true_com_foot(self) -> np.ndarray:
+        """CoM_foot [mm] from Bullet's link poses: the truth the controller's kinematics estimates
+        (same definition, getup_core.kinematics.com_foot; ground plane normal to gravity)."""
         _, quat = self.torso_pose()
-        return com_foot(self.com(), np.concatenate(corners), self.up, _quat_matrix(quat)[:, 0])
+        return com_foot(self.com(), self.true_sole_corners(), self.up, _quat_matrix(quat)[:, 0])
 
     def true_joint_angles(self) -> np.ndarray:
         return self.joint_states()[0]

@@ -1,0 +1,68 @@
+"""Kinematics: the whole-body CoM and CoM_foot against the figures and the simulator's ground truth."""
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from getup_core.joints import INDEX, N_MOTORS
+from getup_core.kinematics import BodyModel, com_foot, measured_com_foot, up_from_angles
+from getup_core.imu_fusion import angles_from_up
+from services import figures as F
+
+BODY = BodyModel.from_figures(F.figures())
+
+
+def test_zero_pose_com_and_mass_match_the_figures():
+    com, corners = BODY.com_and_soles(np.zeros(N_MOTORS))
+    expected = F.figures()["meta"]["zero_pose_heights"]["whole_body_com_in_torso_frame"]
+    assert np.allclose(com, expected, atol=5e-5)
+    assert BODY.total_mass == pytest.approx(F.figures()["meta"]["total_mass_model"], abs=1e-4)
+    height = F.figures()["meta"]["zero_pose_heights"]["torso_origin_above_ground"]
+    assert np.allclose(corners[:, 2], -height, atol=1e-4)
+
+
+@pytest.mark.parametrize("pitch, roll", [(0.3, -0.2), (-1.0, 0.4), (2.0, 0.1)])
+def test_up_vector_inverts_the_fused_angles(pitch, roll):
+    assert angles_from_up(up_from_angles(pitch, roll)) == pytest.approx((pitch, roll))
+
+
+def test_com_foot_is_frame_independent_and_follows_a_lifted_foot():
+    q = np.zeros(N_MOTORS)
+    q[INDEX["LKneePitch"]] = q[INDEX["RKneePitch"]] = math.radians(40)
+    q[INDEX["LHipPitch"]] = q[INDEX["RHipPitch"]] = math.radians(-20)
+    q[INDEX["LAnklePitch"]] = q[INDEX["RAnklePitch"]] = math.radians(-20)
+    com, corners = BODY.com_and_soles(q)
+    cf = com_foot(com, corners, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))
+    # the same bodies rotated about a random axis and shifted give the same CoM_foot
+    a = 0.4
+    R = np.array([[math.cos(a), 0, math.sin(a)], [0, 1, 0], [-math.sin(a), 0, math.cos(a)]])
+    moved = com_foot(R @ com + 1.0, corners @ R.T + 1.0, R @ np.array([0.0, 0.0, 1.0]), R @ np.array([1.0, 0.0, 0.0]))
+    assert moved == pytest.approx(cf, abs=1e-9)
+    # lifting the right foot by 5 cm leaves only the left sole in the support rectangle
+    lifted = corners.copy()
+    lifted[4:, 2] += 0.05
+    one = com_foot(com, lifted, np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))
+    left_centre_y = (corners[:4, 1].min() + corners[:4, 1].max()) / 2
+    assert one[1] == pytest.approx(1000 * (com[1] - left_centre_y))
+
+
+def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
+    """Both soles on the ground: with the true torso orientation the kinematics is within 3 mm of
+    Bullet's truth; with the IMU's fused angles the tilt error adds to it (bench kinematics)."""
+    from services.bench_kinematics import com_foot_errors
+
+    e = com_foot_errors("front", seed=0)
+    assert e["true_orientation"].size > 200
+    assert float(np.max(e["true_orientation"])) <= 3.0
+    standing = e["fused"][e["standing"]]
+    assert standing.size > 100 and float(np.median(standing)) <= 3.0
+
+
+def test_the_controller_side_never_loads_the_simulator():
+    code = ("import sys; import services.motion_loader as m, services.figures as F; "
+            "from getup_core.kinematics import BodyModel; m.load_dir(); BodyModel.from_figures(F.figures()); "
+            "print('pybullet' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
