@@ -88,6 +88,11 @@ keyframes:
   abort:
     pitch: [-10.0, 160.0]
     roll: [-90.0, 90.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: -1.0
+    max: -15.0
+    targets: {LHipPitch: 1.0, RHipPitch: 1.0}
 - name: ArmPushing_4
   duration: 0.25
   head: [-0.0, -30.0]
@@ -106,9 +111,24 @@ keyframes:
     cancel: null
   compensation:
   - joint: LHipYawPitch
-    min: 1.0
-    max: 10.0
+    min: -1.0
+    max: -15.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
+- if: {var: torso_pitch, min: 75.0}
+  then:
+  - name: PullFeetUnder
+    duration: 0.2
+    left_arm: [0.0, null, null, null, null, null]
+    right_arm: [0.0, null, null, null, null, null]
+    left_leg: [-54.24, -19.8, -88.0, 121.0, -40.0, 5.0]
+    right_leg: [null, 19.37, -88.0, 121.0, -30.0, 6.92]
+    abort:
+      pitch: [-10.0, 160.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, max: 70.0}
+      max: 0.5
+      cancel: 8
 - name: PushingWithArmsFromGround_5
   duration: 0.25
   head: [-0.0, -30.0]
@@ -125,19 +145,6 @@ keyframes:
     until: {var: torso_pitch, max: 45.0}
     max: 1.0
     cancel: 8
-  compensation:
-  - joint: LHipYawPitch
-    min: 1.0
-    max: 10.0
-    targets: {LHipPitch: 1.0, RHipPitch: 1.0, LKneePitch: 1.0, RKneePitch: 1.0}
-  - joint: LHipPitch
-    min: 0.0
-    max: 10.0
-    targets: {LAnklePitch: 0.5}
-  - joint: RHipPitch
-    min: 0.0
-    max: 10.0
-    targets: {RAnklePitch: 0.5}
   balance:
     setpoint_mm: [50.0, 0.0]
     pitch:

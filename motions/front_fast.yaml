@@ -56,6 +56,11 @@ keyframes:
   abort:
     pitch: [-10.0, 160.0]
     roll: [-90.0, 90.0]
+  compensation:
+  - joint: LHipYawPitch
+    min: -1.0
+    max: -15.0
+    targets: {LHipPitch: 1.0, RHipPitch: 1.0}
 - name: ArmPushing_4
   duration: 0.25
   head: [-0.0, -30.0]
@@ -74,8 +79,8 @@ keyframes:
     cancel: null
   compensation:
   - joint: LHipYawPitch
-    min: 1.0
-    max: 10.0
+    min: -1.0
+    max: -15.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
 - if: {var: torso_pitch, min: 75.0}
   then:
@@ -108,19 +113,6 @@ keyframes:
     until: {var: torso_pitch, max: 45.0}
     max: 1.0
     cancel: 8
-  compensation:
-  - joint: LHipYawPitch
-    min: 1.0
-    max: 10.0
-    targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-  - joint: LHipPitch
-    min: 0.0
-    max: 10.0
-    targets: {LAnklePitch: 0.5}
-  - joint: RHipPitch
-    min: 0.0
-    max: 10.0
-    targets: {RAnklePitch: 0.5}
   balance:
     setpoint_mm: [50.0, 0.0]
     pitch:
