@@ -5,7 +5,7 @@ description: 'The front get-up run after a failed front_fast: the same swing (it
 source: Derived for this project from motions/front_fast.yaml (B-Human coderelease2019 mofs.front) after the thesis Front (MISSION 3.2); tuned
   in simulation
 mirror: alternate
-stiffness: {head: 0.2, left_arm: 0.4, right_arm: 0.4, left_leg: 1.0, right_leg: 1.0}
+stiffness: {head: 0.2, left_arm: 0.5, right_arm: 0.5, left_leg: 1.0, right_leg: 1.0}
 abort:
   pitch: &id001 [-10.0, 180.0]
   roll: [-90.0, 90.0]

@@ -1,7 +1,7 @@
 name: front_fast
 source: B-Human coderelease2019 getUpEngine.cfg mofs.recoverFast + mofs.front
 mirror: alternate
-stiffness: {head: 0.2, left_arm: 0.4, right_arm: 0.4, left_leg: 1.0, right_leg: 1.0}
+stiffness: {head: 0.2, left_arm: 0.5, right_arm: 0.5, left_leg: 1.0, right_leg: 1.0}
 abort:
   pitch: &id001 [-10.0, 180.0]
   roll: [-90.0, 90.0]

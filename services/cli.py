@@ -296,6 +296,13 @@ def cmd_table(args) -> int:
             raise UsageError(f"--preset {args.preset!r}: choose from {', '.join(PRESETS)}")
         if args.trials is not None and args.trials < 1:
             raise UsageError(f"--trials {args.trials}: must be at least 1")
+        if args.render:
+            from services.report import render_preset
+            try:
+                print(render_preset(args.preset, args.out), end="")
+            except FileNotFoundError as e:
+                raise UsageError(str(e)) from None
+            return 0
         _motions_ok()
         print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out), end="")
         return 0
@@ -413,7 +420,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser("table", help="campaigns as a table: all get-up scenarios on one profile, or a preset")
-    p.add_argument("--preset", default=None, help="calibration (the thesis's figures) or numerics")
+    p.add_argument("--preset", default=None, help="calibration (the thesis's figures), methods or numerics")
+    p.add_argument("--render", action="store_true", help="(preset) the table again from the campaigns in --out, rerunning nothing")
     p.add_argument("--trials", type=int, default=None, help="seeds per row (default 50; a preset has its own)")
     p.add_argument("--seed", type=int, default=None, help="first seed (default 1000; a preset has its own)")
     p.add_argument("--randomize", default="none")

@@ -126,9 +126,9 @@ PRESETS: dict[str, tuple[PresetRow, ...]] = {
         PresetRow("lab sitting, bottle from behind", "sitting", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SIT, trials=40),
         PresetRow("lab sitting, bottle, all three ablated", "sitting", "lab", "ablation", "-", ABLATED, pushes=PUSH_SIT, trials=40),
         PresetRow("lab front 0.7° downhill", "front", "lab", "required", "FrontFast 1/6", required=(("first_attempt_rate", 0.90),), slope_deg=0.7, slope_dir="downhill"),
-        PresetRow("lab front 0.7° uphill", "front", "lab", "required", "FrontFast 6/6", required=(("success_rate", 0.95),), slope_deg=0.7, slope_dir="uphill"),
+        PresetRow("lab front 0.7° uphill", "front", "lab", "required", "FrontFast 6/6", required=(("first_attempt_rate", 0.95),), slope_deg=0.7, slope_dir="uphill"),
         PresetRow("lab back 2.1° uphill", "back", "lab", "required", "Back 3/8", required=(("first_attempt_rate", 0.85),), slope_deg=2.1, slope_dir="uphill"),
-        PresetRow("lab back 2.1° downhill", "back", "lab", "required", "Back 7/8", required=(("success_rate", 0.95),), slope_deg=2.1, slope_dir="downhill"),
+        PresetRow("lab back 2.1° downhill", "back", "lab", "required", "Back 7/8", required=(("first_attempt_rate", 0.95),), slope_deg=2.1, slope_dir="downhill"),
     ),
     # issue 9 item 7: the calibration's rates must not depend on the numerics
     "numerics": (
@@ -168,6 +168,21 @@ def preset_row(row: PresetRow, r: dict) -> str:
     return (f"| {row.label} | {row.thesis} | {r['first_attempt_successes']}/{r['trials']} ({r['first_attempt_rate']:.2f}) | "
             f"{_ci(r['first_attempt_ci95'])} | {target} | {stood}/{r['attempts_total']} ({r['per_attempt_rate']:.2f}) | "
             f"{r['successes']}/{r['trials']} | {r['fell_after_standing']} | {classes} |")
+
+
+def render_preset(name: str, out: str = "results") -> str:
+    """The preset's table again from the campaigns already in out/<name>/ (no trial is rerun)."""
+    folder = Path(out, name)
+    lines = [PRESET_HEADER, PRESET_RULE]
+    trials = seed = None
+    for row in PRESETS[name]:
+        path = folder / f"{row.tag}.json"
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: no campaign for row {row.label!r}: run the preset first")
+        r = json.loads(path.read_text())
+        trials, seed = trials or r["trials"], r["seed"] if seed is None else seed
+        lines.append(preset_row(row, r))
+    return "\n".join(lines) + "\n"
 
 
 def preset_table(name: str, trials: int | None = None, seed: int | None = None, workers: int = 2,
