@@ -80,7 +80,11 @@ class BodyModel:
 
     @property
     def total_mass(self) -> float:
-        return self.torso_mass + float(self.mass.sum())
+        return self.torso_mass + self._chain_mass
+
+    @property
+    def _chain_mass(self) -> float:
+        return float(self.mass.sum())
 
     @classmethod
     def from_figures(cls, fig: dict) -> "BodyModel":
@@ -131,28 +135,38 @@ class BodyModel:
         torso frame, from MOTORS-ordered angles."""
         a = q[self.motor] * self.valid
         s, c = np.sin(a)[..., None, None], np.cos(a)[..., None, None]
-        Rj = np.eye(3) + s * self.K + (1.0 - c) * self.K2
+        Rj = self._eye + s * self.K + (1.0 - c) * self.K2
         C, D = self.valid.shape
         R = np.empty((C, D, 3, 3))
         p = np.empty((C, D, 3, 1))
-        Rp = np.broadcast_to(np.eye(3), (C, 3, 3))
-        pp = np.zeros((C, 3, 1))
-        for d in range(D):
-            pp = pp + Rp @ self.origin[:, d]
-            Rp = Rp @ Rj[:, d]
-            R[:, d] = Rp
-            p[:, d] = pp
+        R[:, 0] = Rj[:, 0]
+        p[:, 0] = self.origin[:, 0]
+        for d in range(1, D):
+            np.matmul(R[:, d - 1], self.origin[:, d], out=p[:, d])
+            p[:, d] += p[:, d - 1]
+            np.matmul(R[:, d - 1], Rj[:, d], out=R[:, d])
         return R, p
+
+    @property
+    def _eye(self) -> np.ndarray:
+        return _EYE
 
     def com_and_soles(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Whole-body CoM (3,) and the 8 sole corners (8, 3), in the torso frame [m]."""
         R, p = self.frames(q)
-        link = (p + R @ self.com)[..., 0]
-        com = (self.torso_mass * self.torso_com + np.tensordot(self.mass, link, 2)) / self.total_mass
+        link = np.matmul(R, self.com)
+        link += p
+        com = (self.torso_mass * self.torso_com + np.tensordot(self.mass, link[..., 0], 2)) / self.total_mass
         (lc, ld), (rc, rd) = self.feet
-        corners = np.concatenate([p[lc, ld, :, 0] + self.sole[0] @ R[lc, ld].T,
-                                  p[rc, rd, :, 0] + self.sole[1] @ R[rc, rd].T])
+        corners = np.empty((8, 3))
+        np.matmul(self.sole[0], R[lc, ld].T, out=corners[:4])
+        corners[:4] += p[lc, ld, :, 0]
+        np.matmul(self.sole[1], R[rc, rd].T, out=corners[4:])
+        corners[4:] += p[rc, rd, :, 0]
         return com, corners
+
+
+_EYE = np.eye(3)
 
 
 def up_from_angles(pitch: float, roll: float) -> np.ndarray:
