@@ -26,7 +26,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .joints import INDEX, MIRROR_SIGN, N_MOTORS, mirror_name
+from .joints import INDEX, MIRROR_SIGN, N_MOTORS, mirror_motor
 
 I_GAIN = 0.02  # thesis: fixed wherever balancing is on
 DT = 0.01  # the frame
@@ -89,16 +89,11 @@ class Balance:
         """Left/right swapped: y flips, so the roll axis's boosts swap; joint factors follow each
         joint's mirror sign (and, on the roll axis, the flipped error)."""
         def joints(ax: Axis, flip: float):
-            return tuple((_mirror(j), f * MIRROR_SIGN[j] * flip) for j, f in ax.joints)
+            return tuple((mirror_motor(j), f * MIRROR_SIGN[j] * flip) for j, f in ax.joints)
         return Balance((self.setpoint[0], -self.setpoint[1]),
                        replace(self.pitch, joints=joints(self.pitch, 1.0)),
                        replace(self.roll, positive=self.roll.negative, negative=self.roll.positive,
                                joints=joints(self.roll, -1.0)))
-
-
-def _mirror(name: str) -> str:
-    m = mirror_name(name)
-    return "LHipYawPitch" if m == "RHipYawPitch" else m  # one motor, named by its left joint
 
 
 class Balancer:
@@ -114,9 +109,7 @@ class Balancer:
         self.out = np.zeros(2)  # [deg] per axis, after smoothing
         self.u = np.zeros(2)  # [deg] per axis, before smoothing (for plots)
         self.inactive_s = 0.0
-        self.offsets = np.zeros(N_MOTORS)
         self.setpoint = np.full(2, np.nan)
-        self.error = np.full(2, np.nan)
         self.joints: list[tuple[tuple[str, float], ...]] = [(), ()]
 
     def _apply(self) -> np.ndarray:
@@ -125,7 +118,6 @@ class Balancer:
             o = math.radians(self.out[k])
             for j, f in self.joints[k]:
                 off[INDEX[j]] += f * o
-        self.offsets = off
         return off
 
     def _smooth(self, k: int, target: float) -> None:
@@ -133,15 +125,18 @@ class Balancer:
         r = self.cfg.rate_deg[k]
         self.out[k] += min(max(step, -r), r)
 
-    def idle(self) -> np.ndarray:
+    def idle(self) -> np.ndarray | float:
         """A frame without balancing: the output decays to zero through the same smoothing and
-        rate limit (no jump in the request); after `reset_s` the integral and the D memory reset."""
+        rate limit (no jump in the request); after `reset_s` the integral and the D memory reset.
+        Returns the joint offsets, or 0.0 once nothing is left to decay (most frames)."""
         self.inactive_s += DT
-        if self.inactive_s > self.cfg.reset_s + 1e-9:
+        if self.inactive_s > self.cfg.reset_s + 1e-9 and self.last_error is not None:
             self.integral[:] = 0.0
             self.last_error = None
             self.setpoint = np.full(2, np.nan)
-            self.error = np.full(2, np.nan)
+        if not self.out.any():
+            self.u[:] = 0.0
+            return 0.0
         self.u[:] = 0.0
         for k in (0, 1):
             self._smooth(k, 0.0)
@@ -157,7 +152,6 @@ class Balancer:
         de = np.zeros(2) if self.last_error is None else e - self.last_error
         self.last_error = e
         self.setpoint = np.asarray(setpoint, float)
-        self.error = e
         for k, ax in enumerate((bal.pitch, bal.roll)):
             if not ax.active:
                 self.integral[k] = 0.0

@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .joints import INDEX, MIRROR_SIGN, N_MOTORS, mirror_name
+from .joints import INDEX, MIRROR_SIGN, N_MOTORS, mirror_motor
 
 DELAY_FRAMES = 3
 
@@ -47,13 +47,8 @@ class Entry:
     def mirrored(self) -> "Entry":
         s = MIRROR_SIGN[self.joint]  # the lag flips with the joint's sign (and the range with it); each
         # target's factor follows the target's sign and the range's
-        return Entry(_mirror(self.joint), s * self.min_deg, s * self.max_deg,
-                     tuple((_mirror(t), f * s * MIRROR_SIGN[t]) for t, f in self.targets), self.predict)
-
-
-def _mirror(name: str) -> str:
-    m = mirror_name(name)
-    return "LHipYawPitch" if m == "RHipYawPitch" else m  # one motor, named by its left joint
+        return Entry(mirror_motor(self.joint), s * self.min_deg, s * self.max_deg,
+                     tuple((mirror_motor(t), f * s * MIRROR_SIGN[t]) for t, f in self.targets), self.predict)
 
 
 def lag(history: deque, q: np.ndarray, joint: str, delay: int = DELAY_FRAMES) -> float | None:
@@ -73,14 +68,7 @@ class Compensator:
     def __init__(self, delay: int = DELAY_FRAMES) -> None:
         self.delay = delay
         self.last_lag: dict[int, float] = {}
-        self.offsets = np.zeros(N_MOTORS)
-        self.lags: dict[str, float] = {}
         self._entries: tuple[Entry, ...] | None = None
-
-    def reset(self) -> None:
-        self.last_lag.clear()
-        self.offsets = np.zeros(N_MOTORS)
-        self.lags = {}
 
     def step(self, entries: tuple[Entry, ...], history: deque, q: np.ndarray) -> np.ndarray:
         """This frame's target offsets [rad] for a keyframe's entries (a new keyframe: fresh memory)."""
@@ -88,7 +76,6 @@ class Compensator:
             self.last_lag.clear()
             self._entries = entries
         off = np.zeros(N_MOTORS)
-        self.lags = {}
         for k, e in enumerate(entries):
             g = lag(history, q, e.joint, self.delay)
             if g is None:
@@ -99,11 +86,9 @@ class Compensator:
                 if abs(pred) < abs(g):  # catching up: the prediction is nearer to zero
                     used = 0.0 if pred * g < 0 else pred
             self.last_lag[k] = g
-            self.lags[e.joint] = g
             c = math.radians(e.correction(used))
             for t, f in e.targets:
                 off[INDEX[t]] += f * c
-        self.offsets = off
         return off
 
 

@@ -372,14 +372,12 @@ class GetUpEngine:
         bal = kf.balance if kf is not None and self.cfg.balancer and self.body is not None else None
         if bal is None:
             self.com_foot = None
-            off = self.balancer.idle()
-            return off if self.balancer.out.any() else 0.0
+            return self.balancer.idle()
         cf = measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
         self.com_foot = cf
         if p.sp_prev is None:
             p.sp_prev = cf.copy()
-        end = p.sp_end if p.sp_end is not None else np.array(bal.setpoint, float)
-        sp = p.sp_prev + (end - p.sp_prev) * p.fraction()
+        sp = p.sp_prev + (p.sp_end - p.sp_prev) * p.fraction()  # sp_end: current()'s, set when it started
         return self.balancer.step(bal, sp, cf)
 
     def _stand_request(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:

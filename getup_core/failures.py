@@ -27,11 +27,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .compensation import DELAY_FRAMES
 from .joints import INDEX, N_MOTORS
 
 CLASSES = ("residual_momentum", "side_not_resolved", "stuck_joint", "arm_caught", "arm_not_forward",
            "tipped_back", "hip_lag", "other")
-LAG_FRAMES = 3
+LAG_FRAMES = DELAY_FRAMES  # the lag as compensation.py measures it
 D = math.radians
 SIDE_ROLL = D(50)
 STUCK_WINDOW = 30  # frames

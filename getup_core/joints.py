@@ -40,6 +40,12 @@ def mirror_name(name: str) -> str:
     return name
 
 
+def mirror_motor(name: str) -> str:
+    """mirror_name for motors: the shared HipYawPitch motor keeps its left name."""
+    m = mirror_name(name)
+    return "LHipYawPitch" if m == "RHipYawPitch" else m
+
+
 # Joints whose angle changes sign when a motion is mirrored left/right (rotation about x or z).
 MIRROR_SIGN: dict[str, float] = {
     name: (-1.0 if any(name.endswith(s) for s in ("Roll", "Yaw")) and name != "HeadPitch" else 1.0)
@@ -52,8 +58,5 @@ def mirror_vector(v: np.ndarray) -> np.ndarray:
     """Mirror a MOTORS-ordered vector left/right."""
     out = np.empty_like(v)
     for i, name in enumerate(MOTORS):
-        other = mirror_name(name)
-        if other == "RHipYawPitch":
-            other = "LHipYawPitch"
-        out[INDEX[other]] = v[i] * MIRROR_SIGN[name]
+        out[INDEX[mirror_motor(name)]] = v[i] * MIRROR_SIGN[name]
     return out

@@ -46,7 +46,7 @@ import numpy as np
 from . import conditions as C
 from .balancer import Axis, Balance, Boost
 from .compensation import Entry
-from .joints import ARMS, INDEX, LEGS, LIMBS, MOTORS, N_MOTORS, mirror_name, mirror_vector
+from .joints import ARMS, INDEX, LEGS, LIMBS, MOTORS, N_MOTORS, mirror_motor, mirror_vector
 from .limits import JointLimits
 
 FRAME = 0.01
@@ -478,8 +478,7 @@ def check_references(motions: dict[str, Motion], sources: dict[str, str]) -> Non
 def _mirror_mask(v: np.ndarray) -> np.ndarray:
     out = np.empty_like(v)
     for i, name in enumerate(MOTORS):
-        other = mirror_name(name)
-        out[INDEX[other if other != "RHipYawPitch" else "LHipYawPitch"]] = v[i]
+        out[INDEX[mirror_motor(name)]] = v[i]
     return out
 
 

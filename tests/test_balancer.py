@@ -86,7 +86,7 @@ def test_idle_frames_decay_the_output_and_reset_after_20_ms():
     assert b.integral[0] == 0.0 and b.last_error is None
     for _ in range(200):
         off = b.idle()
-    assert b.out[0] == 0.0 and not off.any()
+    assert b.out[0] == 0.0 and not np.any(off)
 
 
 def test_mirroring_flips_y_and_swaps_the_roll_boosts():
