@@ -80,11 +80,7 @@ class BodyModel:
 
     @property
     def total_mass(self) -> float:
-        return self.torso_mass + self._chain_mass
-
-    @property
-    def _chain_mass(self) -> float:
-        return float(self.mass.sum())
+        return self.torso_mass + float(self.mass.sum())
 
     @classmethod
     def from_figures(cls, fig: dict) -> "BodyModel":
@@ -135,7 +131,7 @@ class BodyModel:
         torso frame, from MOTORS-ordered angles."""
         a = q[self.motor] * self.valid
         s, c = np.sin(a)[..., None, None], np.cos(a)[..., None, None]
-        Rj = self._eye + s * self.K + (1.0 - c) * self.K2
+        Rj = _EYE + s * self.K + (1.0 - c) * self.K2
         C, D = self.valid.shape
         R = np.empty((C, D, 3, 3))
         p = np.empty((C, D, 3, 1))
@@ -146,10 +142,6 @@ class BodyModel:
             p[:, d] += p[:, d - 1]
             np.matmul(R[:, d - 1], Rj[:, d], out=R[:, d])
         return R, p
-
-    @property
-    def _eye(self) -> np.ndarray:
-        return _EYE
 
     def com_and_soles(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Whole-body CoM (3,) and the 8 sole corners (8, 3), in the torso frame [m]."""

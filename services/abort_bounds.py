@@ -18,7 +18,7 @@ import dataclasses
 import multiprocessing as mp
 from collections import Counter, defaultdict
 
-from .runner import Trace, run_trial
+from .runner import Trace, keyframe_ends, run_trial
 from .sim.factory import TrialSpec
 
 
@@ -34,18 +34,8 @@ def first_attempt(result: dict, tr: Trace) -> dict | None:
     if not result["attempt_outcomes"]:
         return None
     a = result["attempt_outcomes"][0]
-    first = None
-    ends: dict[str, float] = {}
-    for i in range(len(tr.t)):
-        if tr.t[i] > a["end"] + 1e-6:
-            break
-        if first is None and tr.crossing[i]:
-            first = tr.crossing[i].split(": ")[0]
-        name = tr.keyframe_name[i]
-        if tr.state[i] == "getting_up" and name is not None and tr.motion[i] is not None:
-            nxt = tr.keyframe_name[i + 1] if i + 1 < len(tr.t) else None
-            if nxt != name:
-                ends[f"{tr.motion[i].replace(' (mirrored)', '')}/{name}"] = tr.pitch_imu[i]
+    first = next((c.split(": ")[0] for t, c in zip(tr.t, tr.crossing) if c and t <= a["end"] + 1e-6), None)
+    ends = {f"{motion}/{keyframe}": tr.pitch_imu[i] for i, motion, _, keyframe in keyframe_ends(tr, a["end"])}
     return {"stood": a["outcome"] == "stood", "motion": a["motion"], "first_crossing": first, "ends": ends,
             "seed": result["seed"]}
 

@@ -202,9 +202,8 @@ def cmd_run(args) -> int:
     return 0
 
 
-def cmd_evaluate(args) -> int:
-    from services.evaluate import evaluate
-
+def _campaign(args):
+    """(spec, ablate) of a many-trial command, with its --trials and --workers checked."""
     spec = _spec(args)
     ablate = _ablate(args)
     _motions_ok()
@@ -212,6 +211,13 @@ def cmd_evaluate(args) -> int:
         raise UsageError(f"--trials {args.trials}: must be at least 1")
     if args.workers < 1:
         raise UsageError(f"--workers {args.workers}: must be at least 1")
+    return spec, ablate
+
+
+def cmd_evaluate(args) -> int:
+    from services.evaluate import evaluate
+
+    spec, ablate = _campaign(args)
     out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate)
     summary = {k: v for k, v in out.items() if k != "results"}
     print(json.dumps(summary, indent=2))
@@ -221,14 +227,11 @@ def cmd_evaluate(args) -> int:
 
 def cmd_setpoints(args) -> int:
     """The balancer's setpoints from good runs (services/setpoints.py)."""
+    from services import motion_loader
     from services import setpoints as SP
 
-    spec = _spec(args)
-    ablate = _ablate(args) if args.ablate else ("balancer",)
-    _motions_ok()
-    if args.trials < 1:
-        raise UsageError(f"--trials {args.trials}: must be at least 1")
-    from services import motion_loader
+    spec, ablate = _campaign(args)
+    ablate = ablate or ("balancer",)
     motions = motion_loader.load_dir()
     names = args.motion.split(",")
     for n in names:
@@ -253,11 +256,7 @@ def cmd_bounds(args) -> int:
     """How the abort bounds separate attempts that stood from those that failed (services/abort_bounds.py)."""
     from services import abort_bounds as AB
 
-    spec = _spec(args)
-    ablate = _ablate(args)
-    _motions_ok()
-    if args.trials < 1:
-        raise UsageError(f"--trials {args.trials}: must be at least 1")
+    spec, ablate = _campaign(args)
     out = AB.study(spec, args.trials, args.workers, ablate)
     print(AB.format_table(out), end="")
     _write_json(args.json, out)

@@ -11,6 +11,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from getup_core.compensation import lag
 from getup_core.engine import EngineConfig, GetUpEngine
 from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
@@ -44,6 +45,21 @@ class Trace:
     balance_out: list = field(default_factory=list)  # the balancer's output [deg] per axis (after smoothing)
     hip_comp: list = field(default_factory=list)  # compensation added to LHipPitch's target [deg]
     crossing: list = field(default_factory=list)  # "motion/keyframe: reason" where the torso was outside the bounds
+
+
+def keyframe_ends(trace: Trace, t_end: float) -> list[tuple[int, str, bool, str]]:
+    """(frame index, motion, mirrored, keyframe) at the last frame of every keyframe played while
+    getting up, up to time t_end: where the next frame is another keyframe, motion or state."""
+    def key(i):
+        return (trace.motion[i], trace.keyframe_name[i]) if trace.state[i] == "getting_up" else None
+    out = []
+    for i in range(len(trace.t)):
+        if trace.t[i] > t_end + 1e-6:
+            break
+        k = key(i)
+        if k is not None and k[0] is not None and k[1] is not None and (i + 1 == len(trace.t) or key(i + 1) != k):
+            out.append((i, k[0].replace(" (mirrored)", ""), k[0].endswith("(mirrored)"), k[1]))
+    return out
 
 
 def _failure_class(gt, status) -> str:
@@ -153,10 +169,8 @@ def _record(trace: Trace, sim, frame, gt, status, engine) -> None:
     trace.t.append(sim.time)
     trace.pitch_imu.append(math.degrees(frame.torso_pitch))
     trace.pitch_true.append(math.degrees(gt.torso_pitch))
-    i = INDEX["LHipYawPitch"]
-    hist = engine.history
-    lag = math.degrees(hist[-3][i] - frame.q[i]) if len(hist) >= 3 else 0.0
-    trace.hyp_lag.append(lag)
+    hyp = lag(engine.history, frame.q, "LHipYawPitch")  # as compensation sees it
+    trace.hyp_lag.append(0.0 if hyp is None else hyp)
     trace.state.append(status.state)
     trace.keyframe.append(status.keyframe)
     trace.motion.append(status.motion)

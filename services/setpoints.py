@@ -23,7 +23,7 @@ import numpy as np
 import yaml
 
 from . import motion_loader
-from .runner import Trace, run_trial
+from .runner import Trace, keyframe_ends, run_trial
 from .sim.factory import TrialSpec
 
 SHIFT_MM = 5.0  # the thesis: "shifted slightly"; this many mm in the direction of motion
@@ -36,30 +36,14 @@ def _one(args):
     return r, tr
 
 
-def keyframe_ends(result: dict, tr: Trace) -> dict[tuple[str, str], list[np.ndarray]]:
+def first_attempt_ends(result: dict, tr: Trace) -> dict[tuple[str, str], list[np.ndarray]]:
     """(motion, keyframe) -> CoM_foot at the keyframe's end, for the first attempt if it stood."""
     out: dict[tuple[str, str], list[np.ndarray]] = defaultdict(list)
     outcomes = result["attempt_outcomes"]
     if not outcomes or outcomes[0]["outcome"] != "stood":
         return out
-    t_end = outcomes[0]["end"]
-    prev = None
-    for i in range(len(tr.t)):
-        if tr.t[i] > t_end + 1e-6 or tr.attempt[i] > 1:
-            break
-        key = (tr.motion[i], tr.keyframe_name[i]) if tr.state[i] == "getting_up" else None
-        nxt = None
-        if i + 1 < len(tr.t):
-            nxt = (tr.motion[i + 1], tr.keyframe_name[i + 1]) if tr.state[i + 1] == "getting_up" else None
-        if key is not None and key[1] is not None and nxt != key:
-            motion = key[0]
-            cf = np.array(tr.com_foot[i])
-            for part in motion.split(" -> "):  # a chain is reported as one status motion
-                name = part.replace(" (mirrored)", "")
-                mirrored = part.endswith("(mirrored)")
-                out[(name, key[1])].append(cf * np.array([1.0, -1.0 if mirrored else 1.0]))
-        prev = key
-    del prev
+    for i, motion, mirrored, keyframe in keyframe_ends(tr, outcomes[0]["end"]):
+        out[(motion, keyframe)].append(np.array(tr.com_foot[i]) * np.array([1.0, -1.0 if mirrored else 1.0]))
     return out
 
 
@@ -70,7 +54,7 @@ def collect(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, .
     ctx = mp.get_context("spawn")
     with ctx.Pool(workers) as pool:
         for r, tr in pool.imap(_one, jobs):
-            e = keyframe_ends(r, tr)
+            e = first_attempt_ends(r, tr)
             good += bool(e)
             for k, v in e.items():
                 ends[k].extend(v)

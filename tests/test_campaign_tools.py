@@ -1,0 +1,47 @@
+"""The setpoint and bound studies' bookkeeping on a synthetic trace: keyframe ends, mirroring, first attempts."""
+import numpy as np
+
+from services.abort_bounds import first_attempt
+from services.runner import Trace, keyframe_ends
+from services.setpoints import first_attempt_ends
+
+
+def _trace():
+    tr = Trace()
+    rows = [("falling", None, None, 1, None), ("getting_up", "front_fast", "a", 1, None),
+            ("getting_up", "front_fast", "a", 1, None), ("getting_up", "front_fast", "b", 1, "front_fast/b: pitch"),
+            ("settling", "front_fast", "b", 1, None), ("getting_up", "front (mirrored)", "c", 2, None)]
+    for k, (state, motion, kf, attempt, crossing) in enumerate(rows):
+        tr.t.append(0.01 * (k + 1))
+        tr.state.append(state)
+        tr.motion.append(motion)
+        tr.keyframe_name.append(kf)
+        tr.attempt.append(attempt)
+        tr.crossing.append(crossing)
+        tr.pitch_imu.append(10.0 * k)
+        tr.com_foot.append((float(k), 2.0))
+    return tr
+
+
+def test_keyframe_ends_are_the_last_frame_of_each_keyframe_up_to_a_time():
+    tr = _trace()
+    assert keyframe_ends(tr, 1.0) == [(2, "front_fast", False, "a"), (3, "front_fast", False, "b"),
+                                     (5, "front", True, "c")]
+    assert keyframe_ends(tr, 0.045) == [(2, "front_fast", False, "a"), (3, "front_fast", False, "b")]
+
+
+def test_setpoint_data_come_from_a_first_attempt_that_stood_only():
+    tr = _trace()
+    stood = {"attempt_outcomes": [{"outcome": "stood", "end": 0.055}], "seed": 1}
+    ends = first_attempt_ends(stood, tr)
+    assert set(ends) == {("front_fast", "a"), ("front_fast", "b")}
+    assert np.allclose(ends[("front_fast", "b")][0], [3.0, 2.0])
+    assert first_attempt_ends({"attempt_outcomes": [{"outcome": "aborted", "end": 0.055}]}, tr) == {}
+    mirrored = first_attempt_ends({"attempt_outcomes": [{"outcome": "stood", "end": 1.0}]}, tr)
+    assert np.allclose(mirrored[("front", "c")][0], [5.0, -2.0])  # y mirrored back
+
+
+def test_a_bound_study_attempt_names_its_first_crossing():
+    a = first_attempt({"attempt_outcomes": [{"outcome": "fell", "motion": "front_fast", "end": 0.055}], "seed": 3}, _trace())
+    assert a["first_crossing"] == "front_fast/b" and not a["stood"]
+    assert a["ends"] == {"front_fast/a": 20.0, "front_fast/b": 30.0}
