@@ -35,20 +35,20 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from . import conditions as C
-from . import selection
+from . import falls, selection
 from .abort import AbortConfig, crossing, interpolate, safe_fall_request
 from .balancer import Balancer, BalancerConfig
 from .compensation import Compensator, Entry
-from .joints import N_MOTORS
+from .joints import INDEX, N_MOTORS
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
 from .kinematics import ArmGeometry, BodyModel, measured_com_foot
 from .limits import JointLimits
-from .messages import FRAME_SECONDS, JointRequest, SensorFrame
+from .messages import FRAME_SECONDS, JointRequest, SensorFrame, Status
 
 DEG = math.degrees
 HISTORY = 12  # frames of requests kept for joint errors
@@ -73,26 +73,6 @@ class EngineConfig:
     balancer: bool = True  # the CoM_foot PID (needs a BodyModel); False = ablated
     compensation: bool = True  # joint compensation; False = ablated
     balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
-
-
-@dataclass
-class Status:
-    """What the controller is doing; published for monitors (never used to judge success)."""
-
-    state: str = "starting"
-    motion: str | None = None
-    keyframe: int | None = None
-    keyframe_name: str | None = None
-    waiting_for: str | None = None
-    attempt: int = 0
-    last_abort: str | None = None
-    situation: str | None = None
-    frame_errors: int = 0
-    stale_frames: int = 0  # duplicated or out-of-order frame numbers, answered with the last request
-    lost_frames: int = 0  # frame numbers skipped over
-
-    def to_dict(self) -> dict:
-        return dict(self.__dict__)
 
 
 def _describe(c: C.Condition) -> str:
@@ -275,18 +255,6 @@ class GetUpEngine:
         self.limits = limits
         self.cfg = config
         self.geometry = geometry
-        self.status = Status()
-        self.history: deque[np.ndarray] = deque(maxlen=HISTORY)
-        self.last: JointRequest | None = None
-        self.player: Player | None = None
-        self.state_t = 0.0
-        self.rest_count = 0
-        self.failed: list[str] = []
-        self.last_frame_no: int | None = None
-        self.unloaded_t = 0.0
-        self.log_motions: list[tuple[float, str]] = []  # (time, motion) as started
-        self.log_aborts: list[dict] = []
-        self.time = 0.0
         stand = motions[config.stand_motion].keyframes()[-1]
         self.stand_pose = np.where(np.isnan(stand.targets), 0.0, stand.targets)
         self.stand_stiffness = motions[config.stand_motion].stiffness.copy()
@@ -294,12 +262,40 @@ class GetUpEngine:
             raise ValueError(f"unknown motion {first_motion!r}")
         self.first_motion = first_motion  # testing aid: the first decision plays this motion
         self.body = body
-        self.balancer = Balancer(config.balancer_config)
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the robot: the next frame starts a new life (`starting`), as after a reboot.
+        Motions, limits and configuration stay; a controller service calls this when its robot
+        is replaced or a new trial begins, instead of rebuilding the engine."""
+        self.status = Status()
+        self.history: deque[np.ndarray] = deque(maxlen=HISTORY)
+        self.last: JointRequest | None = None
+        self.player: Player | None = None
+        self.state_t = 0.0
+        self.rest = falls.RestDetector(math.radians(self.cfg.rest_rate_deg_s), self.cfg.rest_frames)
+        self.failed: list[str] = []
+        self.last_frame_no: int | None = None
+        self.unloaded_t = 0.0
+        self.log_motions: list[tuple[float, str]] = []  # (time, motion) as started
+        self.log_aborts: list[dict] = []
+        self.time = 0.0
+        self.balancer = Balancer(self.cfg.balancer_config)
         self.compensator = Compensator()
         self.com_foot: np.ndarray | None = None  # the last measured CoM_foot [mm] (None: not balancing)
         self._q = np.zeros(N_MOTORS)
         self.done_wait_s = 0.0
         self.crossing: str | None = None  # "motion/keyframe: reason" when the torso is outside this frame's bounds
+
+    def set_motions(self, motions: dict[str, Motion]) -> None:
+        """Swap in a new, already validated motion set (hot reload). The running motion plays on
+        from its own copy; the next decision uses the new set."""
+        if self.cfg.stand_motion not in motions:
+            raise ValueError(f"motion set has no {self.cfg.stand_motion!r} motion")
+        self.motions = motions
+        stand = motions[self.cfg.stand_motion].keyframes()[-1]
+        self.stand_pose = np.where(np.isnan(stand.targets), 0.0, stand.targets)
+        self.stand_stiffness = motions[self.cfg.stand_motion].stiffness.copy()
 
     # ------------------------------------------------------------------ helpers
     def _obs(self, frame: SensorFrame) -> C.Observation:
@@ -312,7 +308,7 @@ class GetUpEngine:
     def _enter(self, state: str) -> None:
         self.status.state = state
         self.state_t = 0.0
-        self.rest_count = 0
+        self.rest = falls.RestDetector(math.radians(self.cfg.rest_rate_deg_s), self.cfg.rest_frames)
         self.unloaded_t = 0.0
         if state not in ("getting_up", "settling"):
             self.status.keyframe = self.status.keyframe_name = self.status.waiting_for = None
@@ -428,13 +424,14 @@ class GetUpEngine:
             self.status.frame_errors += 1
             if self.last is None:  # nothing safe to hold yet: stay soft where we are told nothing
                 self.last = JointRequest(self.limits.clip(np.zeros(N_MOTORS)), np.zeros(N_MOTORS))
-            return self.last, self.status
+            return JointRequest(self.last.angles, self.last.stiffness, int(getattr(frame, "frame", -1))), \
+                replace(self.status)
         runs = 1
         if self.last_frame_no is not None:
             gap = frame.frame - self.last_frame_no
             if gap < 1 and self.last is not None:
                 self.status.stale_frames += 1
-                return self.last, self.status
+                return JointRequest(self.last.angles, self.last.stiffness, frame.frame), replace(self.status)
             if gap > 1:
                 self.status.lost_frames += gap - 1
                 runs = min(gap, self.cfg.max_catch_up_frames)
@@ -450,12 +447,24 @@ class GetUpEngine:
             req = JointRequest(angles, stiffness)
             self.last = req
             self.history.append(angles.copy())
-        return req, self.status
+        return JointRequest(req.angles, req.stiffness, frame.frame), self._snapshot(frame)
+
+    def _snapshot(self, frame: SensorFrame) -> Status:
+        """This frame's status as a fresh object (the engine's own keeps changing)."""
+        st = replace(self.status, frame=int(frame.frame), time=float(frame.time))
+        b = self.balancer
+        balancing = self.com_foot is not None and np.all(np.isfinite(b.setpoint))
+        st.com_foot = tuple(float(v) for v in self.com_foot) if self.com_foot is not None else None
+        st.setpoint = tuple(float(v) for v in b.setpoint) if balancing else None
+        st.balance_out = tuple(float(v) for v in b.out)
+        p = self.player
+        st.hip_comp = math.degrees(float(p.comp[INDEX["LHipPitch"]])) if p is not None else 0.0
+        return st
 
     def _state_machine(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
         st = self.status
         pitch, roll = frame.torso_pitch, frame.torso_roll
-        tilted = max(abs(pitch), abs(roll)) > math.radians(self.cfg.fall_tilt_deg)
+        tilted = falls.tilted(pitch, roll, self.cfg.fall_tilt_deg)
         if st.state == "starting":
             st.attempt = 0
             if selection.is_upright(frame):
@@ -490,9 +499,8 @@ class GetUpEngine:
                 return self._next_attempt(frame)
             return self.player.request + self._balance(frame, self.player), self.player.stiffness_now()
         if st.state == "falling":
-            at_rest = np.linalg.norm(frame.gyro) < math.radians(self.cfg.rest_rate_deg_s)
-            self.rest_count = self.rest_count + 1 if at_rest else 0
-            if self.rest_count >= self.cfg.rest_frames or self.state_t >= self.cfg.fall_timeout_s:
+            at_rest = self.rest.update(self.state_t, float(np.linalg.norm(frame.gyro)))
+            if at_rest or self.state_t >= self.cfg.fall_timeout_s:
                 st.attempt = max(1, st.attempt)
                 self._decide(frame)
             else:

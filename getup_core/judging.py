@@ -32,7 +32,8 @@ import numpy as np
 
 from .messages import FRAME_SECONDS, GroundTruth
 
-FEET = frozenset({"l_ankle", "r_ankle"})
+from . import falls
+from .falls import FEET  # noqa: F401  (re-exported)
 OUTCOMES = ("stood", "fell_after_standing", "aborted", "fell", "timeout")
 
 
@@ -51,15 +52,13 @@ class JudgeConfig:
 
 
 def upright_on_feet(gt: GroundTruth, cfg: JudgeConfig = JudgeConfig()) -> bool:
-    tilt = math.radians(cfg.hold_tilt_deg)
-    return bool(gt.torso_position[2] >= cfg.hold_height and abs(gt.torso_pitch) <= tilt
-                and abs(gt.torso_roll) <= tilt and bool(gt.contact_links) and set(gt.contact_links) <= FEET)
+    return falls.upright_on_feet(float(gt.torso_position[2]), gt.torso_pitch, gt.torso_roll, gt.contact_links,
+                                 cfg.hold_height, cfg.hold_tilt_deg)
 
 
 def fallen(gt: GroundTruth, cfg: JudgeConfig = JudgeConfig()) -> bool:
     """A robot that was standing has fallen: tilted past fall_tilt_deg, or touching with more than its feet."""
-    tilt = math.radians(cfg.fall_tilt_deg)
-    return bool(max(abs(gt.torso_pitch), abs(gt.torso_roll)) > tilt or not set(gt.contact_links) <= FEET)
+    return falls.fallen(gt.torso_pitch, gt.torso_roll, gt.contact_links, cfg.fall_tilt_deg)
 
 
 @dataclass
@@ -94,7 +93,7 @@ class Judge:
         self.t_rest: float | None = None if start == "falling" else 0.0
         self.t_first: float | None = None
         self.time = 0.0
-        self._rest_run = 0
+        self._rest_detector = falls.RestDetector(cfg.rest_rate, cfg.rest_frames, cfg.rest_tilt_deg)
         self._hold_from: float | None = None  # running upright-on-feet streak start
         self._prev_state: str | None = None
         self._prev_attempt: int | None = None
@@ -133,10 +132,8 @@ class Judge:
         if self.t_rest is not None or truth.time <= self.cfg.rest_after_s:
             return
         w = float(np.linalg.norm(truth.torso_angular_velocity))
-        tilt = max(abs(truth.torso_pitch), abs(truth.torso_roll))
-        self._rest_run = self._rest_run + 1 if (w < self.cfg.rest_rate and tilt > math.radians(self.cfg.rest_tilt_deg)) else 0
-        if self._rest_run >= self.cfg.rest_frames:
-            self.t_rest = truth.time - (self.cfg.rest_frames - 1) * FRAME_SECONDS
+        if self._rest_detector.update(truth.time, w, truth.torso_pitch, truth.torso_roll, FRAME_SECONDS):
+            self.t_rest = self._rest_detector.since
 
     def _segment(self, status) -> None:
         state, number, motion = status.state, status.attempt, status.motion

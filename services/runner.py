@@ -22,7 +22,9 @@ from getup_core.kinematics import ArmGeometry, BodyModel, measured_com_foot
 from . import motion_loader
 from . import figures as F
 from .sim import scenarios as S
-from .sim.factory import TrialSpec, build
+from .loop import trial_loop
+from .robot import SimRobot
+from .sim.factory import TrialSpec
 
 ABLATIONS = ("balancer", "compensation", "conditions")
 MAX_SECONDS = 35.0  # the judge decides sooner: a stand within 20 s, its 1 s hold and the 3 s watch
@@ -94,32 +96,32 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
               aborts: bool = True) -> dict:
     """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py)."""
     engine = load_engine(ablate, first_motion, aborts)
-    sim, start, cond = build(spec)
+    robot = SimRobot()
     limits = engine.limits
     sc = S.get(spec.scenario)
     judge = Judge(start="standing" if sc.name == "standing" else ("falling" if sc.is_fall else "lying"))
     records: list[Record] = []
     times: list[float] = []
+    violations = 0
+
+    def observe(k, frame, req, status, gt) -> bool:
+        nonlocal violations
+        violations += limits.violations(req.angles)
+        judge.step(gt, status)
+        records.append(Record(gt.torso_pitch, gt.torso_roll, float(gt.torso_position[2]), frozenset(gt.contact_links),
+                              frame.q, req.angles, req.stiffness, status.motion, status.keyframe_name))
+        times.append(gt.time)
+        if trace is not None:
+            _record(trace, robot.sim, frame, gt, status, engine)
+        if snapshots and k % 25 == 0:
+            from .sim.render import snapshot
+            snapshot(robot.sim, Path(snapshots) / f"{spec.scenario}_{k:05d}.png",
+                     label=f"{spec.scenario} t={robot.sim.time:.2f}s {status.state} {status.motion or ''} {status.keyframe_name or ''}")
+        return judge.done
+
     try:
-        frame = sim.step(_hold(start, sc))  # the first frame the controller sees
-        violations = 0
-        for k in range(int(max_seconds / 0.01)):
-            req, status = engine.step(frame)
-            violations += limits.violations(req.angles)
-            frame = sim.step(req)
-            gt = sim.ground_truth(with_com=False)
-            judge.step(gt, status)
-            records.append(Record(gt.torso_pitch, gt.torso_roll, float(gt.torso_position[2]), frozenset(gt.contact_links),
-                                  frame.q, req.angles, req.stiffness, status.motion, status.keyframe_name))
-            times.append(gt.time)
-            if trace is not None:
-                _record(trace, sim, frame, gt, status, engine)
-            if snapshots and k % 25 == 0:
-                from .sim.render import snapshot
-                snapshot(sim, Path(snapshots) / f"{spec.scenario}_{k:05d}.png",
-                         label=f"{spec.scenario} t={sim.time:.2f}s {status.state} {status.motion or ''} {status.keyframe_name or ''}")
-            if judge.done:
-                break
+        trial_loop(robot, spec, engine.step, int(max_seconds / 0.01), observe)
+        sim, cond = robot.sim, robot.condition
         judge.finish()
         outcomes = judge.outcomes()
         for a in outcomes:
@@ -157,12 +159,7 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
         }
         return result
     finally:
-        sim.close()
-
-
-def _hold(start, sc):
-    from getup_core.messages import JointRequest
-    return JointRequest(start.pose, sc.hold)
+        robot.close()
 
 
 def _record(trace: Trace, sim, frame, gt, status, engine) -> None:
