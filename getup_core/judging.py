@@ -25,7 +25,6 @@ to the start of the successful stand.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np

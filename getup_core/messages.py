@@ -86,6 +86,10 @@ def _str(d: dict, key: str, what: str, optional: bool = False, choices: tuple | 
     return v
 
 
+def _bad(what: str, key: str):
+    raise ValueError(f"{what}: field {key!r} has the wrong type")
+
+
 def _floats(a) -> list[float]:
     return [float(x) for x in a]
 
@@ -238,6 +242,7 @@ class GroundTruth:
     torso_angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))  # world frame [rad/s]
     frame: int = -1  # the sensor frame this truth belongs to
     com_foot: tuple[float, float] | None = None  # the true CoM_foot [mm] (figure 6.1), when asked for
+    disturbed: bool = False  # a push acts on the robot this frame (the attempt rule allows a third attempt)
 
     def to_dict(self) -> dict:
         return {"frame": int(self.frame), "time": float(self.time), "torso_position": _floats(self.torso_position),
@@ -245,7 +250,8 @@ class GroundTruth:
                 "torso_pitch": float(self.torso_pitch), "torso_roll": float(self.torso_roll),
                 "com": _floats(self.com), "contact_links": list(self.contact_links),
                 "torso_angular_velocity": _floats(self.torso_angular_velocity),
-                "com_foot": None if self.com_foot is None else _floats(self.com_foot)}
+                "com_foot": None if self.com_foot is None else _floats(self.com_foot),
+                "disturbed": bool(self.disturbed)}
 
     @classmethod
     def from_dict(cls, d: dict) -> "GroundTruth":
@@ -259,10 +265,11 @@ class GroundTruth:
                    torso_quaternion=_vec(d, "torso_quaternion", 4, -1.0 - 1e-6, 1.0 + 1e-6, what),
                    torso_pitch=_num(d, "torso_pitch", -math.pi - 1e-6, math.pi + 1e-6, what),
                    torso_roll=_num(d, "torso_roll", -math.pi - 1e-6, math.pi + 1e-6, what),
-                   com=_vec(d, "com", 3, -1e4, 1e4, what), contact_links=tuple(links),
+                   com=_vec(d, "com", 3, -1e4, 1e4, what, finite=False), contact_links=tuple(links),
                    torso_angular_velocity=_vec(d, "torso_angular_velocity", 3, -1e3, 1e3, what),
                    frame=_int(d, "frame", -1, 2**62, what) if "frame" in d else -1,
-                   com_foot=None if d.get("com_foot") is None else tuple(_vec(d, "com_foot", 2, -1e5, 1e5, what)))
+                   com_foot=None if d.get("com_foot") is None else tuple(_vec(d, "com_foot", 2, -1e5, 1e5, what)),
+                   disturbed=bool(d.get("disturbed", False)) if isinstance(d.get("disturbed", False), bool) else _bad(what, "disturbed"))
 
 
 # ---------------------------------------------------------------------- supervisor

@@ -12,21 +12,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from getup_core.compensation import lag
-from getup_core.engine import EngineConfig, GetUpEngine
 from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
 from getup_core.judging import Judge, JudgeConfig
-from getup_core.keyframes import without_conditions
-from getup_core.kinematics import ArmGeometry, BodyModel, measured_com_foot
+from getup_core.kinematics import measured_com_foot
 
-from . import motion_loader
-from . import figures as F
 from .sim import scenarios as S
+from .engine_setup import ABLATIONS, load_engine  # noqa: F401  (re-exported)
 from .loop import trial_loop
 from .robot import SimRobot
 from .sim.factory import TrialSpec
 
-ABLATIONS = ("balancer", "compensation", "conditions")
 MAX_SECONDS = 35.0  # the judge decides sooner: a stand within 20 s, its 1 s hold and the 3 s watch
 
 
@@ -77,18 +73,6 @@ def _failure_class(gt, status) -> str:
     if gt.torso_position[2] < JudgeConfig().hold_height:
         return "not_up"  # sitting, squatting or kneeling at the end
     return "not_stable"
-
-
-def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None, aborts: bool = True) -> GetUpEngine:
-    motions = motion_loader.load_dir()
-    for a in ablate:
-        if a not in ABLATIONS:
-            raise ValueError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
-    if "conditions" in ablate:
-        motions = {k: without_conditions(m) for k, m in motions.items()}
-    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate, aborts=aborts)
-    return GetUpEngine(motions, motion_loader.limits(), config, ArmGeometry.from_figures(F.figures()),
-                       first_motion=first_motion, body=BodyModel.from_figures(F.figures()))
 
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,

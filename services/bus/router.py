@@ -1,0 +1,44 @@
+"""The Zenoh router as a Python session in router mode (no zenohd binary is packaged for our
+registries; a router-mode session routes pub/sub, queries and liveliness between its clients and
+lets peers find each other). `python -m services.bus.router [--listen EP | --zenoh FILE]`."""
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import threading
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="nao-getup router")
+    ap.add_argument("--listen", default="tcp/127.0.0.1:7447")
+    ap.add_argument("--zenoh", metavar="FILE", help="router config file (JSON5), e.g. deploy/zenoh-router.json5")
+    args = ap.parse_args(argv)
+    import zenoh
+
+    from .session import open_session
+
+    zenoh.init_log_from_env_or("error")
+    if args.zenoh:
+        cfg = zenoh.Config.from_file(args.zenoh)
+    else:
+        cfg = zenoh.Config()
+        cfg.insert_json5("mode", json.dumps("router"))
+        cfg.insert_json5("listen/endpoints", json.dumps([args.listen]))
+        cfg.insert_json5("scouting/multicast/enabled", "false")
+    stop = threading.Event()
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, lambda *_: stop.set())
+    session = open_session(cfg, attempts=1)
+    print("router: up", flush=True)
+    try:
+        while not stop.wait(0.2):
+            pass
+    finally:
+        session.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,80 @@
+"""Opening Zenoh sessions the same way in every service.
+
+The embedded default (deploy/zenoh-peer-loopback.json5): a peer that listens on a loopback port
+of its own, connects to the router at tcp/127.0.0.1:7447, and has multicast scouting off, so
+nothing leaves the machine and no other Zenoh on the network is found by accident. `--zenoh FILE`
+loads any other config (deploy/ has a router, per-host examples and an access-control setup);
+`--connect` and `--listen` override the endpoints.
+
+Pitfalls handled here (measured, see docs/services.md): a client's first `zenoh.open` fails
+while the router is still starting, so opening is retried; sessions must be closed explicitly,
+or the interpreter can hang at exit.
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+DEFAULT_ROUTER = "tcp/127.0.0.1:7447"
+
+
+def config(path: str | Path | None = None, mode: str | None = None, connect: list[str] | None = None,
+           listen: list[str] | None = None, user: str | None = None, password: str | None = None):
+    import zenoh
+
+    if path is not None:
+        cfg = zenoh.Config.from_file(str(path))
+    else:
+        cfg = zenoh.Config()
+        cfg.insert_json5("mode", json.dumps(mode or "peer"))
+        cfg.insert_json5("scouting/multicast/enabled", "false")
+        cfg.insert_json5("listen/endpoints", json.dumps(listen if listen is not None else ["tcp/127.0.0.1:0"]))
+        cfg.insert_json5("connect/endpoints", json.dumps(connect if connect is not None else [DEFAULT_ROUTER]))
+        # reconnect within about half a second after a router restart (the default backs off to 4 s)
+        cfg.insert_json5("connect/retry", json.dumps({"period_init_ms": 100, "period_max_ms": 500,
+                                                      "period_increase_factor": 1.5}))
+        return _auth(cfg, user, password)
+    if mode is not None:
+        cfg.insert_json5("mode", json.dumps(mode))
+    if connect is not None:
+        cfg.insert_json5("connect/endpoints", json.dumps(connect))
+    if listen is not None:
+        cfg.insert_json5("listen/endpoints", json.dumps(listen))
+    return _auth(cfg, user, password)
+
+
+def _auth(cfg, user, password):
+    if user is not None:
+        cfg.insert_json5("transport/auth/usrpwd/user", json.dumps(user))
+        cfg.insert_json5("transport/auth/usrpwd/password", json.dumps(password or ""))
+    return cfg
+
+
+def open_session(cfg, attempts: int = 40, wait_s: float = 0.25):
+    """zenoh.open, retried while the router is not up yet (about 10 s in all)."""
+    import zenoh
+
+    zenoh.init_log_from_env_or("error")
+    last = None
+    for _ in range(attempts):
+        try:
+            return zenoh.open(cfg)
+        except Exception as e:  # zenoh.ZError: unable to connect
+            last = e
+            time.sleep(wait_s)
+    raise RuntimeError(f"cannot open a Zenoh session: {last}")
+
+
+def add_arguments(ap) -> None:
+    ap.add_argument("--zenoh", metavar="FILE", help="Zenoh config file (JSON5); default: peer on loopback")
+    ap.add_argument("--connect", action="append", metavar="ENDPOINT", help=f"connect endpoint (default {DEFAULT_ROUTER})")
+    ap.add_argument("--listen", action="append", metavar="ENDPOINT", help="listen endpoint (default tcp/127.0.0.1:0)")
+    ap.add_argument("--prefix", default="", help="key prefix of this deployment (default: none)")
+    ap.add_argument("--user", help="Zenoh user name (access control)")
+    ap.add_argument("--password", help="Zenoh password (access control)")
+
+
+def from_args(args):
+    return open_session(config(args.zenoh, connect=args.connect, listen=args.listen, user=args.user,
+                               password=args.password))

@@ -1,0 +1,213 @@
+"""The monitor: a remote client that watches every robot.
+
+- A live table in the terminal, one row per robot: the controller's state, motion, keyframe and
+  attempt, the time since its last fall, its penalties, and the loop latency (from the sensor
+  frame's send time to the send time of the request that answers it, both from the attachments;
+  the same clock on one host, so across hosts read it as indicative only).
+- The live topics served to Foxglove through the Foxglove SDK's WebSocket server
+  (`--foxglove-port`; subprotocol foxglove.sdk.v1): open Foxglove, connect to
+  ws://<monitor host>:<port>, and every topic appears as /nao/<robot>/<topic> with its schema.
+- Every topic recorded to an MCAP file (`--record FILE`), JSON-encoded with its JSON Schema, which
+  Foxglove opens and `nao-getup plot RECORDING` turns into figure 6.1.
+
+Every message is checked on decode like everywhere else; a bad one is dropped and counted.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import signal
+import sys
+import threading
+import time
+from collections import deque
+from dataclasses import dataclass, field
+
+from .bus import session as zs
+from .bus import wire
+from .bus.keys import Keys
+from .bus.schemas import SCHEMAS, TOPIC_KIND
+
+log = logging.getLogger("nao.monitor")
+
+
+def _clean(v):
+    """JSON has no NaN: non-finite floats become null."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _clean(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_clean(x) for x in v]
+    return v
+
+
+@dataclass
+class _Row:
+    state: str = "-"
+    motion: str | None = None
+    keyframe: str | None = None
+    attempt: int = 0
+    time: float = 0.0
+    last_fall: float | None = None
+    penalties: int = 0
+    referee: str = "-"
+    frame_sent: dict = field(default_factory=dict)  # frame -> send ns
+    latency_ms: deque = field(default_factory=lambda: deque(maxlen=200))
+
+
+class MonitorService:
+    def __init__(self, session, keys: Keys = Keys(), record: str | None = None, foxglove_port: int | None = None,
+                 foxglove_host: str = "127.0.0.1") -> None:
+        self.session = session
+        self.keys = keys
+        self.rows: dict[str, _Row] = {}
+        self.lock = threading.Lock()
+        self.drops = wire.Drops("monitor")
+        self.stop = threading.Event()
+        self.messages = 0
+        self.record_path = record
+        self.foxglove_port = foxglove_port
+        self.foxglove_host = foxglove_host
+        self.server = None
+        self.writer = None
+        self.channels: dict[str, object] = {}
+        self._decl = []
+
+    def start(self) -> None:
+        if self.record_path or self.foxglove_port is not None:
+            import foxglove
+
+            foxglove.set_log_level("ERROR")
+            if self.record_path:
+                self.writer = foxglove.open_mcap(self.record_path, allow_overwrite=True)
+            if self.foxglove_port is not None:
+                self.server = foxglove.start_server(name="nao-getup", host=self.foxglove_host, port=self.foxglove_port)
+        self._decl.append(self.session.declare_subscriber(self.keys.everything(), self._on_sample))
+        self._decl.append(self.session.declare_queryable(self.keys.stats("monitor"), self._on_stats))
+
+    @property
+    def port(self) -> int | None:
+        return None if self.server is None else self.server.port
+
+    def close(self) -> None:
+        self.stop.set()
+        for d in self._decl:
+            try:
+                d.undeclare()
+            except Exception:
+                pass
+        if self.writer is not None:
+            self.writer.close()
+        if self.server is not None:
+            self.server.stop()
+
+    def _channel(self, key: str, kind: str):
+        ch = self.channels.get(key)
+        if ch is None:
+            import foxglove
+
+            schema = SCHEMAS[kind]
+            ch = foxglove.Channel("/" + key, message_encoding="json",
+                                  schema=foxglove.Schema(name=schema["title"], encoding="jsonschema",
+                                                         data=json.dumps(schema).encode()))
+            self.channels[key] = ch
+        return ch
+
+    def _on_stats(self, query) -> None:
+        query.reply(self.keys.stats("monitor"), json.dumps({"messages": self.messages, **self.drops.to_dict()}).encode())
+
+    def _on_sample(self, sample) -> None:
+        key = str(sample.key_expr)
+        robot, topic = self.keys.split(key)
+        kind = TOPIC_KIND.get(topic)
+        if kind is None:
+            return  # commands, queries' replies, stats: not recorded
+        try:
+            msg = wire.decode(kind, sample.payload.to_bytes())
+        except wire.WireError as e:
+            self.drops.drop(key, e)
+            return
+        att = wire.read_attachment(sample.attachment)
+        d = msg.to_dict()
+        self.messages += 1
+        with self.lock:
+            self._update(robot, topic, msg, att)
+        if self.writer is not None or self.server is not None:
+            self._channel(key, kind).log(_clean(d), log_time=time.time_ns())
+
+    def _update(self, robot, topic, msg, att) -> None:
+        if topic == "referee/state":
+            for name, r in msg.robots.items():
+                row = self.rows.setdefault(name, _Row())
+                row.penalties = r.penalties
+                row.referee = r.state
+            return
+        if robot is None:
+            return
+        row = self.rows.setdefault(robot, _Row())
+        if topic == "sensors" and att is not None:
+            row.frame_sent[msg.frame] = att[1]
+            row.frame_sent.pop(msg.frame - 100, None)
+            row.time = msg.time
+        elif topic == "joint_request" and att is not None and msg.frame >= 0:
+            sent = row.frame_sent.get(msg.frame)
+            if sent is not None:
+                row.latency_ms.append((att[1] - sent) / 1e6)
+        elif topic == "getup/status":
+            row.state, row.motion, row.attempt = msg.state, msg.motion, msg.attempt
+            row.keyframe = msg.keyframe_name
+        elif topic == "supervisor/events" and msg.kind == "fall":
+            row.last_fall = msg.time
+
+    def table(self) -> str:
+        lines = [f"{'robot':6s} {'state':11s} {'motion':18s} {'keyframe':22s} {'att':>3s} {'since fall':>10s} "
+                 f"{'referee':10s} {'pen':>3s} {'latency p50/max':>16s}"]
+        with self.lock:
+            for name, r in sorted(self.rows.items()):
+                lat = sorted(r.latency_ms)
+                lat_s = f"{lat[len(lat) // 2]:.2f}/{lat[-1]:.2f} ms" if lat else "-"
+                since = f"{r.time - r.last_fall:.1f} s" if r.last_fall is not None and r.time >= r.last_fall else "-"
+                lines.append(f"{name:6s} {r.state:11s} {(r.motion or '-')[:18]:18s} {(r.keyframe or '-')[:22]:22s} "
+                             f"{r.attempt:3d} {since:>10s} {r.referee:10s} {r.penalties:3d} {lat_s:>16s}")
+        return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="nao-getup monitor", description=__doc__.split("\n")[0])
+    zs.add_arguments(ap)
+    ap.add_argument("--record", metavar="FILE.mcap", help="record every topic to this MCAP file")
+    ap.add_argument("--foxglove-port", type=int, help="serve the live topics to Foxglove on this port (0: any)")
+    ap.add_argument("--foxglove-host", default="127.0.0.1", help="address to serve on (0.0.0.0: other machines)")
+    ap.add_argument("--every", type=float, default=1.0, help="table period [s]")
+    ap.add_argument("--duration", type=float, help="stop after this many seconds")
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
+    try:
+        session = zs.from_args(args)
+    except RuntimeError as e:
+        print(f"monitor: {e}", file=sys.stderr)
+        return 2
+    svc = MonitorService(session, Keys(args.prefix), args.record, args.foxglove_port, args.foxglove_host)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: svc.stop.set())
+    svc.start()
+    if svc.port is not None:
+        print(f"monitor: Foxglove WebSocket on ws://{args.foxglove_host}:{svc.port}", flush=True)
+    tty = sys.stdout.isatty()
+    t0 = time.monotonic()
+    try:
+        while not svc.stop.wait(args.every):
+            print(("\x1b[2J\x1b[H" if tty else "") + svc.table() + ("" if tty else "\n"), flush=True)
+            if args.duration is not None and time.monotonic() - t0 >= args.duration:
+                break
+    finally:
+        svc.close()
+        session.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,423 @@
+"""The simulator service: N simulated NAOs on the bus, in real time or in lockstep.
+
+Every robot has its own PyBullet world (its own DIRECT client), not one shared world. Why: a
+robot's trajectory then depends only on its own seed and requests, so a robot on the bus is the
+same robot as in a campaign (tested: lockstep over the bus equals in-process, bit for bit), a slow
+or dead controller of one robot cannot perturb another's physics, and robots can be reset, put
+back or pushed one at a time. The price is that robots never touch each other; get-ups in the SPL
+happen where a robot fell, and the rules' "disturbed" case is produced by pushes instead.
+
+Modes:
+- **realtime**: a 100 Hz tick against the monotonic clock. Each tick steps every robot with the
+  newest request it has and publishes its frame and truth. A frame is *late* when it is published
+  after the end of its 10 ms slot, or when its controller's answer had not arrived by the next
+  tick (`missed_requests`); both are counted, per robot.
+- **lockstep**: frame k+1 is simulated only once the request answering frame k (its `frame`
+  echo) has arrived; after `lockstep_timeout` the frame counts a miss and the last request runs.
+  While it waits the frame is republished every 100 ms, so a controller that starts late finds it.
+
+Per robot it subscribes `joint_request` (checked, clipped to the joint limits, else dropped and
+counted) and `sim/cmd` (reset, stand, push), answers `sim/reset` queries (the bus proxy robot),
+publishes `sensors` and `truth` with (seq, send time) in the attachment, holds a liveliness token
+`alive/sim`, and answers `stats/sim` with its counters. PyBullet is only called from the main
+thread; callbacks only store and signal (stepSimulation holds the GIL, so they stay tiny).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import queue
+import signal
+import sys
+import threading
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from getup_core import falls
+from getup_core.messages import FRAME_SECONDS, JointRequest
+
+from .bus import session as zs
+from .bus import wire
+from .bus.keys import Keys, check_robot
+from .robot import SimRobot
+from .sim.factory import TrialSpec
+
+log = logging.getLogger("nao.sim")
+FALL_PUSH_NS = 4.0  # [N s] the push that topples a standing NAO (scenarios.FALL_PUSH_IMPULSE)
+
+
+@dataclass
+class FallSchedule:
+    """`random`: a robot that has stood for a random 5-12 s is pushed over (front or back, seeded);
+    `none`: robots fall only by themselves."""
+
+    kind: str = "none"
+    min_s: float = 5.0
+    max_s: float = 12.0
+
+    @staticmethod
+    def parse(text: str) -> "FallSchedule":
+        if text not in ("none", "random"):
+            raise ValueError(f"--falls {text!r}: choose none or random")
+        return FallSchedule(text)
+
+
+@dataclass
+class _Robot:
+    name: str
+    spec: TrialSpec
+    robot: SimRobot = field(default_factory=lambda: SimRobot())
+    request: JointRequest | None = None  # the newest request received
+    frame_no: int = 0  # the frame last published
+    pub_ns: dict = field(default_factory=dict)  # frame -> send time [ns] (recent ones)
+    answered: threading.Event = field(default_factory=threading.Event)
+    seq: int = 0
+    latencies_ms: list = field(default_factory=list)
+    frames: int = 0
+    late_frames: int = 0
+    missed_requests: int = 0
+    resets: int = 0
+    pushes: int = 0
+    upright_s: float = 0.0
+    push_after_s: float | None = None
+    disturbed_until: float = -1.0
+    last_truth: object = None
+
+
+class SimulatorService:
+    def __init__(self, session, robots: dict[str, TrialSpec], keys: Keys = Keys(), mode: str = "realtime",
+                 falls_schedule: FallSchedule = FallSchedule(), seed: int = 0, lockstep_timeout: float = 2.0,
+                 start_timeout: float = 30.0, truth_detail: bool = False) -> None:
+        if mode not in ("realtime", "lockstep"):
+            raise ValueError(f"--mode {mode!r}: choose realtime or lockstep")
+        self.session = session
+        self.keys = keys
+        self.mode = mode
+        self.falls = falls_schedule
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
+        self.lockstep_timeout = lockstep_timeout
+        self.start_timeout = start_timeout
+        self.truth_detail = truth_detail
+        self.drops = wire.Drops("sim")
+        self.commands: queue.Queue = queue.Queue()
+        self.stop = threading.Event()
+        self.robots = {name: _Robot(check_robot(name), spec) for name, spec in robots.items()}
+        self._limits = None
+        self._decl = []
+        self.started_ns = time.monotonic_ns()
+        self.tick_late = 0
+        self.ticks = 0
+
+    # ------------------------------------------------------------------ bus
+    def _declare(self) -> None:
+        from .motion_loader import limits
+
+        self._limits = limits()
+        s = self.session
+        for r in self.robots.values():
+            r.pub_sensors = s.declare_publisher(self.keys.sensors(r.name))
+            r.pub_truth = s.declare_publisher(self.keys.truth(r.name))
+            self._decl.append(s.declare_subscriber(self.keys.joint_request(r.name), self._on_request(r)))
+            self._decl.append(s.declare_subscriber(self.keys.sim_cmd(r.name), self._on_cmd(r)))
+            self._decl.append(s.declare_queryable(self.keys.sim_reset(r.name), self._on_reset_query(r)))
+            self._decl.append(s.liveliness().declare_token(self.keys.alive(r.name, "sim")))
+        self._decl.append(s.declare_queryable(self.keys.stats("sim"), self._on_stats))
+
+    def _on_request(self, r: _Robot):
+        key = self.keys.joint_request(r.name)
+
+        def cb(sample) -> None:
+            now = time.monotonic_ns()
+            try:
+                req = wire.decode("joint_request", sample.payload.to_bytes())
+            except wire.WireError as e:
+                self.drops.drop(key, e)
+                return
+            req.angles = self._limits.clip(req.angles)  # a request never leaves the joint limits
+            r.request = req
+            if req.frame == r.frame_no:
+                t = r.pub_ns.get(req.frame)
+                if t is not None and not r.answered.is_set():
+                    r.latencies_ms.append((now - t) / 1e6)
+                r.answered.set()
+        return cb
+
+    def _on_cmd(self, r: _Robot):
+        key = self.keys.sim_cmd(r.name)
+
+        def cb(sample) -> None:
+            try:
+                cmd = _check_cmd(wire.decode_raw(sample.payload.to_bytes()))
+            except (wire.WireError, ValueError) as e:
+                self.drops.drop(key, e)
+                return
+            self.commands.put((r, cmd, None))
+        return cb
+
+    def _on_reset_query(self, r: _Robot):
+        key = self.keys.sim_reset(r.name)
+
+        def cb(query) -> None:
+            try:
+                cmd = _check_cmd(wire.decode_raw(query.payload.to_bytes() if query.payload is not None else b""))
+                if cmd["cmd"] != "reset":
+                    raise ValueError("sim/reset: expects a reset command")
+            except (wire.WireError, ValueError) as e:
+                self.drops.drop(key, e)
+                query.reply_err(str(e))
+                return
+            done: queue.Queue = queue.Queue()
+            self.commands.put((r, cmd, done))
+            try:
+                payload = done.get(timeout=30.0)
+            except queue.Empty:
+                query.reply_err("sim/reset: timed out")
+                return
+            query.reply(key, payload)
+        return cb
+
+    def _on_stats(self, query) -> None:
+        query.reply(self.keys.stats("sim"), json.dumps(self.stats()).encode())
+
+    # ------------------------------------------------------------------ commands (main thread)
+    def _apply_commands(self) -> None:
+        while True:
+            try:
+                r, cmd, done = self.commands.get_nowait()
+            except queue.Empty:
+                return
+            c = cmd["cmd"]
+            if c == "reset":
+                spec = cmd.get("spec")
+                if spec is not None:
+                    r.spec = TrialSpec(**spec)
+                self._reset(r, r.spec)
+            elif c == "stand":  # put back standing after a penalty: a fresh robot in the stand
+                r.resets += 1
+                self._reset(r, TrialSpec(scenario="standing", seed=r.spec.seed * 1000 + r.resets, profile=r.spec.profile))
+            elif c == "push":
+                self._push(r, cmd.get("side", "back"), float(cmd.get("impulse", FALL_PUSH_NS)))
+            if done is not None:
+                done.put(wire.encode("sensor_frame", r.robot.sim.last_frame))
+
+    def _reset(self, r: _Robot, spec: TrialSpec) -> None:
+        frame = r.robot.reset(spec)  # new world, frame counter from 1: the controller starts a new life
+        r.request = None
+        r.upright_s = 0.0
+        r.push_after_s = None
+        r.pub_ns.clear()
+        self._publish(r, frame)
+
+    def _push(self, r: _Robot, side: str, impulse: float) -> None:
+        from .sim.world import Push
+
+        sim = r.robot.sim
+        sim.cfg.world.pushes.append(Push(sim.time + FRAME_SECONDS, side, impulse=impulse))
+        r.pushes += 1
+        r.disturbed_until = sim.time + 0.5
+
+    # ------------------------------------------------------------------ stepping
+    def _publish(self, r: _Robot, frame) -> None:
+        sim = r.robot.sim
+        gt = r.robot.truth()
+        gt.disturbed = sim.time <= r.disturbed_until
+        if self.truth_detail:
+            gt.com_foot = tuple(float(v) for v in sim.true_com_foot())
+        r.last_truth = gt
+        r.frame_no = frame.frame
+        r.answered.clear()
+        now = time.monotonic_ns()
+        r.pub_ns[frame.frame] = now
+        r.pub_ns.pop(frame.frame - 200, None)
+        r.seq += 1
+        r.pub_sensors.put(wire.encode("sensor_frame", frame), attachment=wire.attachment(r.seq, now))
+        r.pub_truth.put(wire.encode("ground_truth", gt), attachment=wire.attachment(r.seq, now))
+        r.frames += 1
+
+    def _step(self, r: _Robot) -> None:
+        req = r.request
+        if req is None:  # nothing received yet: the simulator's own hold of the start pose
+            req = JointRequest(r.robot.start.pose, r.robot.scenario.hold)
+        frame = r.robot.step(req)
+        self._publish(r, frame)
+        self._schedule_falls(r)
+
+    def _schedule_falls(self, r: _Robot) -> None:
+        if self.falls.kind != "random":
+            return
+        gt = r.last_truth
+        up = falls.upright_on_feet(float(gt.torso_position[2]), gt.torso_pitch, gt.torso_roll, gt.contact_links)
+        r.upright_s = r.upright_s + FRAME_SECONDS if up else 0.0
+        if r.push_after_s is None:
+            r.push_after_s = float(self.rng.uniform(self.falls.min_s, self.falls.max_s))
+        if r.upright_s >= r.push_after_s:
+            self._push(r, "back" if self.rng.random() < 0.5 else "front", FALL_PUSH_NS)
+            r.upright_s = 0.0
+            r.push_after_s = None
+
+    def _wait_answers(self, first: bool) -> None:
+        deadline = time.monotonic() + (self.start_timeout if first else self.lockstep_timeout)
+        for r in self.robots.values():
+            while not r.answered.is_set():
+                remaining = deadline - time.monotonic()
+                if remaining <= 0 or self.stop.is_set():
+                    r.missed_requests += 1
+                    break
+                if r.answered.wait(min(0.1, remaining)):
+                    break
+                self._apply_commands()
+                if not r.answered.is_set():  # republish for a controller that joined late
+                    r.pub_sensors.put(wire.encode("sensor_frame", r.robot.sim.last_frame),
+                                      attachment=wire.attachment(r.seq, time.monotonic_ns()))
+
+    def run(self, duration: float | None = None) -> dict:
+        self._declare()
+        for r in self.robots.values():
+            self._reset(r, r.spec)
+        t0 = time.monotonic()
+        first = True
+        next_tick = t0 + FRAME_SECONDS
+        try:
+            while not self.stop.is_set() and (duration is None or time.monotonic() - t0 < duration):
+                self._apply_commands()
+                if self.mode == "lockstep":
+                    self._wait_answers(first)
+                    first = False
+                    for r in self.robots.values():
+                        self._step(r)
+                    continue
+                # real time: sleep to the tick, then step everyone
+                delay = next_tick - time.monotonic()
+                if delay > 0:
+                    time.sleep(delay)
+                slot_end = next_tick + FRAME_SECONDS
+                for r in self.robots.values():
+                    if r.frames > 1 and not r.answered.is_set():
+                        r.missed_requests += 1
+                    self._step(r)
+                    if time.monotonic() > slot_end:
+                        r.late_frames += 1
+                self.ticks += 1
+                if time.monotonic() > slot_end:
+                    self.tick_late += 1
+                next_tick += FRAME_SECONDS
+                if time.monotonic() > next_tick + 0.5:  # far behind (a stall): re-anchor, don't burst
+                    next_tick = time.monotonic() + FRAME_SECONDS
+        finally:
+            for d in self._decl:
+                try:
+                    d.undeclare()
+                except Exception:
+                    pass
+            for r in self.robots.values():
+                r.robot.close()
+        return self.stats()
+
+    def stats(self) -> dict:
+        out = {"mode": self.mode, "robots": {}, "drops": self.drops.to_dict(), "ticks": self.ticks,
+               "late_ticks": self.tick_late}
+        all_lat = []
+        for r in self.robots.values():
+            lat = list(r.latencies_ms)
+            all_lat += lat
+            out["robots"][r.name] = {"frames": r.frames, "late_frames": r.late_frames,
+                                     "missed_requests": r.missed_requests, "pushes": r.pushes,
+                                     "resets": r.resets, "latency_ms": _pct(lat)}
+        frames = sum(r.frames for r in self.robots.values())
+        late = sum(r.late_frames for r in self.robots.values())
+        missed = sum(r.missed_requests for r in self.robots.values())
+        out["frames"] = frames
+        out["late_frames"] = late  # published after the end of their 10 ms slot
+        out["missed_requests"] = missed  # the answer had not arrived by the next tick (lockstep: by the timeout)
+        out["late_share"] = round((late + missed) / frames, 6) if frames else None  # a frame late either way
+        out["latency_ms"] = _pct(all_lat)
+        return out
+
+
+def _pct(xs) -> dict:
+    if not xs:
+        return {"n": 0}
+    a = np.asarray(xs)
+    return {"n": int(a.size), "p50": round(float(np.percentile(a, 50)), 3), "p99": round(float(np.percentile(a, 99)), 3),
+            "max": round(float(a.max()), 3)}
+
+
+CMDS = ("reset", "stand", "push")
+SPEC_FIELDS = ("scenario", "seed", "profile", "slope_deg", "slope_dir", "friction", "sensor_noise")
+
+
+def _check_cmd(d: dict) -> dict:
+    """A sim command: {"cmd": reset [spec] | stand | push [side, impulse]}; raises ValueError."""
+    c = d.get("cmd")
+    if c not in CMDS:
+        raise ValueError(f"sim command: 'cmd' {c!r} is not one of {', '.join(CMDS)}")
+    out = {"cmd": c}
+    if c == "reset" and d.get("spec") is not None:
+        spec = d["spec"]
+        if not isinstance(spec, dict) or set(spec) - set(SPEC_FIELDS):
+            raise ValueError(f"sim command: 'spec' must be a mapping of {', '.join(SPEC_FIELDS)}")
+        TrialSpec(**spec).validate()
+        out["spec"] = spec
+    if c == "push":
+        side = d.get("side", "back")
+        imp = d.get("impulse", FALL_PUSH_NS)
+        if side not in ("front", "back") or isinstance(imp, bool) or not isinstance(imp, (int, float)) \
+                or not (math.isfinite(imp) and 0 < imp <= 20):
+            raise ValueError("sim command: push needs side front|back and impulse in (0, 20] N s")
+        out.update(side=side, impulse=float(imp))
+    return out
+
+
+def robot_specs(n: int, scenario: str | None, profile: str, seed: int, names: list[str] | None = None) -> dict:
+    """r1..rN; without a scenario the robots start lying, front and back in turn."""
+    names = names or [f"r{i + 1}" for i in range(n)]
+    return {name: TrialSpec(scenario=scenario or ("front" if i % 2 == 0 else "back"), seed=seed + i, profile=profile)
+            for i, name in enumerate(names)}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="nao-getup sim-service", description=__doc__.split("\n")[0])
+    zs.add_arguments(ap)
+    ap.add_argument("--robots", type=int, default=1)
+    ap.add_argument("--scenario", help="start scenario of every robot (default: front and back in turn)")
+    ap.add_argument("--profile", default="none")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--mode", default="realtime", choices=("realtime", "lockstep"))
+    ap.add_argument("--falls", default="none", help="none | random")
+    ap.add_argument("--duration", type=float)
+    ap.add_argument("--truth-detail", action="store_true", help="add the true CoM_foot to the truth (figure 6.1)")
+    ap.add_argument("--lockstep-timeout", type=float, default=2.0)
+    ap.add_argument("--stats", metavar="FILE", help="write the counters and latencies here at exit")
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
+    try:
+        if not 1 <= args.robots <= 64:
+            raise ValueError(f"--robots {args.robots}: choose 1..64")
+        specs = robot_specs(args.robots, args.scenario, args.profile, args.seed)
+        for s in specs.values():
+            s.validate()
+        fs = FallSchedule.parse(args.falls)
+    except ValueError as e:
+        print(f"sim-service: {e}", file=sys.stderr)
+        return 2
+    session = zs.from_args(args)
+    svc = SimulatorService(session, specs, Keys(args.prefix), args.mode, fs, args.seed, args.lockstep_timeout,
+                           truth_detail=args.truth_detail)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: svc.stop.set())
+    try:
+        stats = svc.run(args.duration)
+    finally:
+        session.close()
+    if args.stats:
+        with open(args.stats, "w") as f:
+            json.dump(stats, f, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,202 @@
+"""`nao-getup up`: the whole system as separate processes on one machine.
+
+It starts, in this order: a router (a Python Zenoh session in router mode), the simulator
+service for N robots, one controller per robot, the supervisor and (optionally) the monitor,
+every service a peer on loopback that finds the others through the router. It restarts a service
+that crashed (exit code not 0, at most `max_restarts` times each), stops everything cleanly on
+Ctrl-C or after `--duration`, and writes a summary JSON:
+
+- per robot: falls, get-ups, successes, times to start and to stand, penalties (the supervisor);
+- the loop latency p50/p99/max and late frames (the simulator), the controllers' counters, and
+  which services were restarted.
+
+Each service's log goes to <out>/<service>.log; the monitor's table goes to the terminal.
+"""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@dataclass
+class Service:
+    name: str
+    argv: list[str]
+    log: Path | None
+    proc: subprocess.Popen | None = None
+    restarts: int = 0
+    exited: int | None = None
+    _fh: object = None
+
+    def start(self) -> None:
+        out = None
+        if self.log is not None:
+            self._fh = open(self.log, "a")
+            out = self._fh
+        env = dict(os.environ, PYTHONUNBUFFERED="1")
+        self.proc = subprocess.Popen(self.argv, stdout=out, stderr=subprocess.STDOUT if out else None, env=env,
+                                     start_new_session=True)
+
+    def stop(self, timeout: float = 8.0) -> None:
+        if self.proc is None or self.proc.poll() is not None:
+            return
+        self.proc.send_signal(signal.SIGTERM)
+        try:
+            self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            self.proc.wait(2.0)
+
+    def close(self) -> None:
+        if self._fh is not None:
+            self._fh.close()
+
+
+@dataclass
+class System:
+    """The processes of one deployment; `services` in start order."""
+
+    port: int
+    out: Path
+    prefix: str = ""
+    services: list[Service] = field(default_factory=list)
+    max_restarts: int = 3
+    stopping: bool = False
+
+    @property
+    def endpoint(self) -> str:
+        return f"tcp/127.0.0.1:{self.port}"
+
+    def bus_args(self) -> list[str]:
+        a = ["--connect", self.endpoint]
+        return a + (["--prefix", self.prefix] if self.prefix else [])
+
+    def add(self, name: str, module: str, args: list[str], log: bool = True, bus: bool = True) -> Service:
+        argv = [sys.executable, "-m", module] + (self.bus_args() if bus else []) + args
+        s = Service(name, argv, self.out / f"{name}.log" if log else None)
+        self.services.append(s)
+        return s
+
+    def get(self, name: str) -> Service:
+        return next(s for s in self.services if s.name == name)
+
+    def start(self) -> None:
+        self.out.mkdir(parents=True, exist_ok=True)
+        for s in self.services:
+            s.start()
+            if s.name == "router":
+                time.sleep(0.3)
+
+    def watch(self) -> list[str]:
+        """Restart what crashed; returns the names restarted now."""
+        restarted = []
+        for s in self.services:
+            rc = s.proc.poll() if s.proc is not None else None
+            if rc is None or self.stopping:
+                continue
+            if rc != 0 and s.restarts < self.max_restarts:
+                s.restarts += 1
+                s.start()
+                restarted.append(s.name)
+            elif s.exited is None:
+                s.exited = rc
+        return restarted
+
+    def stop(self) -> None:
+        """Stop the simulator first (no more frames), then the others, the router last."""
+        self.stopping = True
+        order = sorted(self.services, key=lambda s: {"sim": 0, "router": 9}.get(s.name, 1 if s.name.startswith("ctl") else 2))
+        for s in order:
+            s.stop()
+            s.close()
+
+
+def build(robots: int, out: Path, port: int | None = None, scenario: str | None = None, falls: str = "random",
+          rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
+          monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
+          controllers: bool = True, prefix: str = "", truth_detail: bool = True) -> System:
+    system = System(port or free_port(), out, prefix)
+    system.add("router", "services.bus.router", ["--listen", system.endpoint], bus=False)
+    sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile,
+                "--stats", str(out / "sim_stats.json")]
+    if scenario:
+        sim_args += ["--scenario", scenario]
+    if truth_detail:
+        sim_args.append("--truth-detail")
+    system.add("sim", "services.simulator_service", sim_args)
+    if controllers:
+        for i in range(robots):
+            r = f"r{i + 1}"
+            system.add(f"ctl-{r}", "services.controller_service", ["--robot", r, "--stats", str(out / f"ctl-{r}_stats.json")])
+    if supervisor:
+        system.add("supervisor", "services.supervisor_service", ["--rules", rules, "--summary", str(out / "supervisor.json")])
+    if monitor or record or foxglove_port is not None:
+        args = ["--every", "5"]
+        if record:
+            args += ["--record", str(out / "recording.mcap")]
+        if foxglove_port is not None:
+            args += ["--foxglove-port", str(foxglove_port)]
+        system.add("monitor", "services.monitor_service", args, log=not monitor)
+    return system
+
+
+def summarize(system: System, seconds: float) -> dict:
+    out = system.out
+
+    def load(name):
+        p = out / name
+        return json.loads(p.read_text()) if p.exists() else None
+
+    sim = load("sim_stats.json") or {}
+    sup = load("supervisor.json") or {}
+    return {
+        "seconds": round(seconds, 1),
+        "rules": sup.get("rules"),
+        "robots": sup.get("robots", {}),
+        "team_penalties": sup.get("team_penalties"),
+        "loop": {"latency_ms": sim.get("latency_ms"), "late_frames": sim.get("late_frames"),
+                 "missed_requests": sim.get("missed_requests"), "late_share": sim.get("late_share"),
+                 "frames": sim.get("frames"), "mode": sim.get("mode"),
+                 "per_robot": {k: {"latency_ms": v["latency_ms"], "late_frames": v["late_frames"],
+                                   "missed_requests": v["missed_requests"], "pushes": v["pushes"]}
+                               for k, v in sim.get("robots", {}).items()}},
+        "controllers": {s.name: load(f"{s.name}_stats.json") for s in system.services if s.name.startswith("ctl-")},
+        "dropped_messages": {"sim": (sim.get("drops") or {}).get("dropped"), "supervisor": sup.get("dropped")},
+        "restarts": {s.name: s.restarts for s in system.services if s.restarts},
+        "recording": str(out / "recording.mcap") if (out / "recording.mcap").exists() else None,
+    }
+
+
+def run(system: System, duration: float | None, quiet: bool = False) -> dict:
+    stop = {"flag": False}
+
+    def handler(*_):
+        stop["flag"] = True
+
+    old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    t0 = time.monotonic()
+    try:
+        system.start()
+        while not stop["flag"] and (duration is None or time.monotonic() - t0 < duration):
+            time.sleep(0.2)
+            for name in system.watch():
+                if not quiet:
+                    print(f"up: {name} exited unexpectedly; restarted", flush=True)
+    finally:
+        system.stop()
+        for s, h in old.items():
+            signal.signal(s, h)
+    return summarize(system, time.monotonic() - t0)
