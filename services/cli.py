@@ -345,6 +345,13 @@ def cmd_bench(args) -> int:
     elif args.what == "kinematics":
         from services import bench_kinematics
         out = bench_kinematics.run()
+    elif args.what == "loop":
+        from services import bench_loop
+        if not 1 <= args.robots <= 64:
+            raise UsageError(f"--robots {args.robots}: choose 1..64")
+        if not 1 <= args.seconds <= 3600:
+            raise UsageError(f"--seconds {args.seconds:g}: real-time seconds must be in [1, 3600]")
+        out = bench_loop.run(args.robots, args.seconds)
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
     print(json.dumps(out, indent=2))
@@ -389,6 +396,63 @@ def cmd_demo(args) -> int:
     from services import demo
 
     return demo.main(args)
+
+
+def _system_args(args):
+    from getup_core import rules as R
+    from services.sim.scenarios import SCENARIOS
+
+    if not 1 <= args.robots <= 64:
+        raise UsageError(f"--robots {args.robots}: choose 1..64")
+    if args.scenario is not None and args.scenario not in SCENARIOS:
+        raise UsageError(f"--scenario {args.scenario!r}: choose from {', '.join(SCENARIOS)}")
+    if args.falls not in ("none", "random"):
+        raise UsageError(f"--falls {args.falls!r}: choose none or random")
+    if args.duration is not None and not 1 <= args.duration <= 24 * 3600:
+        raise UsageError(f"--duration {args.duration:g}: seconds in [1, 86400]")
+    try:
+        R.get(args.rules)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+
+
+def cmd_up(args) -> int:
+    from pathlib import Path
+
+    from services import up
+
+    _system_args(args)
+    _motions_ok()
+    system = up.build(args.robots, Path(args.out), port=args.port, scenario=args.scenario, falls=args.falls,
+                      rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
+                      monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
+                      prefix=args.prefix)
+    print(f"up: router on {system.endpoint}; {args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
+    summary = up.run(system, args.duration)
+    print(json.dumps({k: summary[k] for k in ("robots", "loop", "restarts", "recording")}, indent=1))
+    _write_json(args.json, summary)
+    return 0
+
+
+def cmd_plot(args) -> int:
+    from services import recording
+
+    try:
+        png, robot, ep = recording.plot(args.recording, args.out, args.robot, args.episode)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    print(f"plot: figure 6.1 of {robot}, episode {ep}: {png}")
+    return 0
+
+
+def cmd_service(args) -> int:
+    """Run one service in this process (what `up` starts as separate processes)."""
+    import importlib
+
+    module = {"router": "services.bus.router", "sim-service": "services.simulator_service",
+              "controller": "services.controller_service", "supervisor": "services.supervisor_service",
+              "monitor": "services.monitor_service"}[args.cmd]
+    return importlib.import_module(module).main(args.rest)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -455,8 +519,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(fn=cmd_motions)
 
     p = sub.add_parser("bench", help="benchmarks (not tests): sim real-time factor, controller step time")
-    p.add_argument("what", choices=["sim", "physics", "controller", "servo", "thermal", "kinematics"])
-    p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim)")
+    p.add_argument("what", choices=["sim", "physics", "controller", "servo", "thermal", "kinematics", "loop"])
+    p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim); wall seconds (loop)")
+    p.add_argument("--robots", type=int, default=1, help="(loop) robots in the simulator service")
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
     p.add_argument("--json", default=None, metavar="FILE")
     p.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]", help="(sim) other solver settings")
@@ -474,7 +539,43 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(fn=cmd_play)
 
     p = sub.add_parser("demo", help="the main job on an embedded default (what `make demo` runs)")
+    p.add_argument("--seconds", type=float, default=60.0, help="how long the system runs")
+    p.add_argument("--in-process", action="store_true", help="one get-up in one process instead (no bus)")
     p.set_defaults(fn=cmd_demo)
+
+    p = sub.add_parser("up", help="the whole system as separate processes: router, simulator, controllers, supervisor, monitor")
+    p.add_argument("--robots", type=int, default=2)
+    p.add_argument("--scenario", default=None, help="start scenario of every robot (default: front and back in turn)")
+    p.add_argument("--falls", default="random", help="random: robots that stood are pushed over again; none")
+    p.add_argument("--duration", type=float, default=None, help="seconds (default: until Ctrl-C)")
+    p.add_argument("--rules", default="spl2024", help="spl2024 | spl2018 | spl2017")
+    p.add_argument("--json", default=None, metavar="FILE", help="write the summary here")
+    p.add_argument("--mode", default="realtime", choices=("realtime", "lockstep"))
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--randomize", default="none", metavar="PROFILE")
+    p.add_argument("--port", type=int, default=None, help="router port on 127.0.0.1 (default: a free one)")
+    p.add_argument("--prefix", default="", help="key prefix")
+    p.add_argument("--out", default="out/up", help="logs, counters and the recording go here")
+    p.add_argument("--no-monitor", action="store_true", help="no terminal table")
+    p.add_argument("--no-record", action="store_true", help="no MCAP recording")
+    p.add_argument("--foxglove-port", type=int, default=None, help="serve the live topics to Foxglove on this port")
+    p.set_defaults(fn=cmd_up)
+
+    p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")
+    p.add_argument("recording")
+    p.add_argument("--robot", default=None)
+    p.add_argument("--episode", type=int, default=None, help="which get-up (0, 1, ...; default: the first)")
+    p.add_argument("--out", default="fig61_recording.png", metavar="FILE.png")
+    p.set_defaults(fn=cmd_plot)
+
+    for name, desc in (("router", "the Zenoh router (a Python session in router mode)"),
+                       ("sim-service", "the simulator service for N robots"),
+                       ("controller", "the controller service for one robot"),
+                       ("supervisor", "fall detection and the league's rules"),
+                       ("monitor", "live table, Foxglove WebSocket, MCAP recording")):
+        p = sub.add_parser(name, help=desc, add_help=False)
+        p.add_argument("rest", nargs=argparse.REMAINDER)
+        p.set_defaults(fn=cmd_service)
     return ap
 
 

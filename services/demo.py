@@ -1,35 +1,77 @@
 """`make demo`: the main job on an embedded default.
 
-Until the distributed demo exists this runs, in one process and in lockstep, a standing NAO
-that is pushed over from behind (scenario fall-front, seed 0), and the get-up controller that
-brings it back to its feet. It prints the controller's timeline and the verdict of the
-simulator's ground truth (never the controller's opinion of itself).
+The distributed system as separate processes on this machine (`nao-getup up`): a Zenoh router, the
+simulator with two NAOs (one lying on its front, one on its back), one controller per robot, the
+supervisor under the current league rules and the monitor, all peers on loopback with multicast
+scouting off. Robots that stood are pushed over again after 5-12 s. After about 60 s it stops,
+prints every robot's falls, get-ups, successes and times (judged from the simulator's ground
+truth by the supervisor, never by the controllers), the loop latency and late frames, and draws
+figure 6.1 of the first get-up from the MCAP recording.
+
+`--in-process`: the old single-process demo (one pushed robot, simulator and controller in
+lockstep in one process).
 """
 from __future__ import annotations
 
+import json
+from pathlib import Path
+
+OUT = Path("out/demo")
+
 
 def main(args=None) -> int:
+    if args is not None and getattr(args, "in_process", False):
+        return in_process()
+    from services import recording, up
+
+    seconds = getattr(args, "seconds", 60.0) if args is not None else 60.0
+    print("demo: two simulated NAO V5 (5.3 kg, 25 motors, 30-40 ms joint lag, real torque limits) lie on the")
+    print("      floor; simulator, controllers, supervisor (spl2024 rules) and monitor run as separate")
+    print(f"      processes over Zenoh on loopback for {seconds:g} s; robots that stood are pushed over again")
+    system = up.build(2, OUT, falls="random", rules="spl2024", monitor=True, record=True)
+    summary = up.run(system, seconds)
+    (OUT / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    ok = True
+    print("\ndemo: per robot (judged by the supervisor from the simulator's ground truth)")
+    for name, r in summary["robots"].items():
+        print(f"  {name}: falls {r['falls']}, get-ups {r['getups']}, stood {r['successes']}, "
+              f"times to start {r['times_to_start_s']} s, to stand {r['times_to_stand_s']} s, "
+              f"penalties {len(r['penalties'])}")
+        ok &= r["successes"] >= 1
+    loop = summary["loop"]
+    lat = loop.get("latency_ms") or {}
+    print(f"demo: loop latency p50 {lat.get('p50')} ms, p99 {lat.get('p99')} ms, max {lat.get('max')} ms; "
+          f"late frames {loop.get('late_frames')}, missed requests {loop.get('missed_requests')} of {loop.get('frames')}")
+    if summary["restarts"]:
+        print(f"demo: restarted services: {summary['restarts']}")
+    if summary.get("recording"):
+        try:
+            png, robot, ep = recording.plot(summary["recording"], OUT / "fig61.png")
+            print(f"demo: recording {summary['recording']} (open it in Foxglove); figure 6.1 of {robot}: {png}")
+        except ValueError as e:
+            print(f"demo: no figure: {e}")
+    print(f"demo: summary {OUT / 'summary.json'}, logs in {OUT}/")
+    if not summary["robots"]:
+        print("demo: the supervisor reported no robots")
+        return 1
+    return 0 if ok else 1
+
+
+def in_process() -> int:
     from services.runner import Trace, run_trial
     from services.sim.factory import TrialSpec
 
-    print("demo: a standing NAO V5 (5.305 kg, 25 motors, 30-40 ms joint lag, real torque limits)")
-    print("      is pushed in the back at t=0.3 s; the get-up controller runs in lockstep at 100 Hz")
+    print("demo: a standing NAO V5 is pushed in the back at t=0.3 s; simulator and controller in one process")
     trace = Trace()
     r = run_trial(TrialSpec(scenario="fall-front", seed=0), trace=trace)
     prev = None
-    for t, state, motion, kf in zip(trace.t, trace.state, trace.motion, trace.keyframe):
-        key = (state, motion)
-        if key != prev:
+    for t, state, motion in zip(trace.t, trace.state, trace.motion):
+        if (state, motion) != prev:
             print(f"  t={t:5.2f}s  {state:11s} {motion or ''}")
-        prev = key
+        prev = (state, motion)
     f = r["final"]
     print(f"demo: ground truth: {'STANDING' if r['success'] else 'NOT standing'} - torso {f['height_m']:.3f} m high, "
           f"pitch {f['pitch_deg']:+.1f} deg, touching {', '.join(f['contact_links'])}")
-    if r["success"]:
-        print(f"demo: get-up started {r['time_to_start_s']:.2f} s after the fall came to rest and stood "
-              f"{r['time_to_stand_s']:.2f} s later, motions {' -> '.join(r['motions'])}")
-    else:
-        print(f"demo: failure class {r['failure']}, aborts {r['aborts']}")
     print("demo: attempts judged by ground truth: " + ", ".join(
         f"{a['motion']} {a['outcome']}" + (f" ({a['failure_class']})" if a.get("failure_class") else "")
         for a in r["attempt_outcomes"]))

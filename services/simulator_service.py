@@ -138,6 +138,8 @@ class SimulatorService:
                 self.drops.drop(key, e)
                 return
             req.angles = self._limits.clip(req.angles)  # a request never leaves the joint limits
+            if req.frame < 0 and (self.mode == "lockstep" or (r.request is not None and r.request.frame == r.frame_no)):
+                return  # a controller's safe hold never replaces an answer to the current frame
             r.request = req
             if req.frame == r.frame_no:
                 t = r.pub_ns.get(req.frame)

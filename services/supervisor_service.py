@@ -15,6 +15,7 @@ so the supervisor adds an offset and keeps one monotonic clock per robot.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import logging
 import signal
@@ -227,10 +228,16 @@ def main(argv=None) -> int:
     zs.add_arguments(ap)
     ap.add_argument("--rules", default="spl2024", help="spl2024 | spl2018 | spl2017")
     ap.add_argument("--summary", metavar="FILE", help="write the per-robot summary here at exit")
+    ap.add_argument("--penalty-s", type=float, default=None,
+                    help="shorten every removal to this many seconds (tests and short demos; not the rules)")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     try:
         rules = R.get(args.rules)
+        if args.penalty_s is not None:
+            if not 0 < args.penalty_s <= 600:
+                raise ValueError(f"--penalty-s {args.penalty_s:g}: choose (0, 600]")
+            rules = dataclasses.replace(rules, penalties_s=(args.penalty_s,))
         session = zs.from_args(args)
     except (ValueError, RuntimeError) as e:
         print(f"supervisor: {e}", file=sys.stderr)

@@ -8,11 +8,12 @@ import json
 import signal
 import sys
 import threading
+from pathlib import Path
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="nao-getup router")
-    ap.add_argument("--listen", default="tcp/127.0.0.1:7447")
+    ap.add_argument("--listen", default=None, help="listen endpoint (default tcp/127.0.0.1:7447, or the config's)")
     ap.add_argument("--zenoh", metavar="FILE", help="router config file (JSON5), e.g. deploy/zenoh-router.json5")
     args = ap.parse_args(argv)
     import zenoh
@@ -22,10 +23,15 @@ def main(argv=None) -> int:
     zenoh.init_log_from_env_or("error")
     if args.zenoh:
         cfg = zenoh.Config.from_file(args.zenoh)
+        users = json.loads(cfg.get_json("transport/auth/usrpwd/dictionary_file") or "null")
+        if users and not Path(users).is_absolute():  # relative to the config file, not to the cwd
+            cfg.insert_json5("transport/auth/usrpwd/dictionary_file", json.dumps(str(Path(args.zenoh).parent / users)))
+        if args.listen:
+            cfg.insert_json5("listen/endpoints", json.dumps([args.listen]))
     else:
         cfg = zenoh.Config()
         cfg.insert_json5("mode", json.dumps("router"))
-        cfg.insert_json5("listen/endpoints", json.dumps([args.listen]))
+        cfg.insert_json5("listen/endpoints", json.dumps([args.listen or "tcp/127.0.0.1:7447"]))
         cfg.insert_json5("scouting/multicast/enabled", "false")
     stop = threading.Event()
     for s in (signal.SIGINT, signal.SIGTERM):
