@@ -58,6 +58,52 @@ def _vec(d: dict, key: str, size: int, lo: float, hi: float, what: str, finite: 
     return arr
 
 
+_NUMBER_TYPES = frozenset({float, int, np.float64})
+
+
+def _vecs(d: dict, spec: tuple, what: str, finite: bool = True) -> dict[str, np.ndarray]:
+    """Several vectors at once (key, size, lo, hi): one numpy conversion and one range check for
+    all of them, so a 100 Hz frame decodes in microseconds; on failure the field is found and named."""
+    flat: list = []
+    for key, size, _, _ in spec:
+        v = _get(d, key, what)
+        if type(v) not in (list, tuple) or not set(map(type, v)) <= _NUMBER_TYPES:
+            if isinstance(v, np.ndarray) and v.dtype == np.float64:
+                v = v.tolist()
+            else:
+                raise ValueError(f"{what}: field {key!r} is not a list of numbers")
+        if len(v) != size:
+            raise ValueError(f"{what}: field {key!r} has shape ({len(v)},), expected ({size},)")
+        flat += v
+    try:
+        arr = np.array(flat, dtype=np.float64)
+    except OverflowError:
+        arr = None
+    lo, hi = _bounds(spec)
+    if arr is None or not np.all((arr >= lo) & (arr <= hi)):  # NaN fails too
+        for key, size, a, b in spec:  # name the field
+            _vec(d, key, size, a, b, what, finite)
+        if arr is None:
+            raise ValueError(f"{what}: a value is out of range")
+    out, i = {}, 0
+    for key, size, _, _ in spec:
+        out[key] = arr[i:i + size]
+        i += size
+    return out
+
+
+_BOUNDS: dict = {}
+
+
+def _bounds(spec: tuple) -> tuple[np.ndarray, np.ndarray]:
+    b = _BOUNDS.get(spec)
+    if b is None:
+        lo = np.concatenate([np.full(size, a) for _, size, a, _ in spec])
+        hi = np.concatenate([np.full(size, z) for _, size, _, z in spec])
+        b = _BOUNDS[spec] = (lo, hi)
+    return b
+
+
 def _num(d: dict, key: str, lo: float, hi: float, what: str) -> float:
     v = _get(d, key, what)
     if isinstance(v, bool) or not isinstance(v, (int, float)):
@@ -129,7 +175,7 @@ class SensorFrame:
         d = {"frame": int(self.frame), "time": float(self.time),
              "torso_pitch": float(self.torso_pitch), "torso_roll": float(self.torso_roll)}
         for k in self.VECTORS:
-            d[k] = _floats(getattr(self, k))
+            d[k] = getattr(self, k).tolist() if isinstance(getattr(self, k), np.ndarray) else _floats(getattr(self, k))
         return d
 
     @classmethod
@@ -140,7 +186,10 @@ class SensorFrame:
         _mapping(d, what)
         for f in fields(cls):
             _get(d, f.name, what)
-        kw = {k: _vec(d, k, cls.SIZES[k], *cls.RANGES[k], what, finite=finite) for k in cls.VECTORS}
+        if finite:
+            kw = _vecs(d, cls.SPEC, what)
+        else:
+            kw = {k: _vec(d, k, cls.SIZES[k], *cls.RANGES[k], what, finite=False) for k in cls.VECTORS}
         kw["frame"] = _int(d, "frame", 0, 2**62, what)
         kw["time"] = _num(d, "time", 0.0, TIME_MAX, what)
         if finite:
@@ -149,6 +198,9 @@ class SensorFrame:
         else:
             kw["torso_pitch"], kw["torso_roll"] = float(d["torso_pitch"]), float(d["torso_roll"])
         return cls(**kw)
+
+
+SensorFrame.SPEC = tuple((k, SensorFrame.SIZES[k], *SensorFrame.RANGES[k]) for k in SensorFrame.VECTORS)
 
 
 # ---------------------------------------------------------------------- joint request
@@ -164,15 +216,18 @@ class JointRequest:
     stiffness: np.ndarray  # [0..1]
     frame: int = -1
 
+    SPEC = (("angles", N_MOTORS, -ANGLE_MAX, ANGLE_MAX), ("stiffness", N_MOTORS, 0.0, 1.0))
+
     def to_dict(self) -> dict:
-        return {"frame": int(self.frame), "angles": _floats(self.angles), "stiffness": _floats(self.stiffness)}
+        return {"frame": int(self.frame), "angles": np.asarray(self.angles, np.float64).tolist(),
+                "stiffness": np.asarray(self.stiffness, np.float64).tolist()}
 
     @classmethod
     def from_dict(cls, d: dict) -> "JointRequest":
         what = "joint request"
         _mapping(d, what)
-        angles = _vec(d, "angles", N_MOTORS, -ANGLE_MAX, ANGLE_MAX, what)
-        stiffness = _vec(d, "stiffness", N_MOTORS, 0.0, 1.0, what)
+        v = _vecs(d, cls.SPEC, what)
+        angles, stiffness = v["angles"], v["stiffness"]
         frame = _int(d, "frame", -1, 2**62, what) if "frame" in d else -1
         return cls(angles, stiffness, frame)
 

@@ -21,6 +21,7 @@ It never subscribes to the truth and never imports pybullet (tested in a subproc
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import logging
 import signal
@@ -42,6 +43,18 @@ log = logging.getLogger("nao.controller")
 
 def _mtimes(directory: Path) -> tuple:
     return tuple(sorted((p.name, p.stat().st_mtime_ns, p.stat().st_size) for p in directory.glob("*.yaml")))
+
+
+def _direct(fn):
+    """Run the callback on Zenoh's receiving thread instead of a Python relay thread (one thread
+    hop less per frame; NAO_ZENOH_INDIRECT=1 restores the default for comparison)."""
+    import os
+
+    import zenoh
+
+    if os.environ.get("NAO_ZENOH_INDIRECT") == "1":
+        return fn
+    return zenoh.handlers.Callback(fn, indirect=False)
 
 
 class ControllerService:
@@ -83,7 +96,7 @@ class ControllerService:
         s = self.session
         self.pub_req = s.declare_publisher(self.keys.joint_request(self.robot))
         self.pub_status = s.declare_publisher(self.keys.status(self.robot))
-        self._decl.append(s.declare_subscriber(self.keys.sensors(self.robot), self._on_frame))
+        self._decl.append(s.declare_subscriber(self.keys.sensors(self.robot), _direct(self._on_frame)))
         self._decl.append(s.declare_queryable(self.keys.stats("controller", self.robot), self._on_stats))
         self._decl.append(s.liveliness().declare_token(self.keys.alive(self.robot, "controller")))
         self._threads = [threading.Thread(target=self._watch, daemon=True, name="controller-watch")]
@@ -203,6 +216,8 @@ def main(argv=None) -> int:
         return 2
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: svc.stop.set())
+    gc.collect()
+    gc.freeze()  # the loaded motions and the engine are never scanned again: shorter collector pauses
     svc.start()
     try:
         while not svc.stop.wait(0.2):

@@ -25,6 +25,7 @@ thread; callbacks only store and signal (stepSimulation holds the GIL, so they s
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import logging
 import math
@@ -79,6 +80,7 @@ class _Robot:
     latencies_ms: list = field(default_factory=list)
     frames: int = 0
     late_frames: int = 0
+    late_at: list = field(default_factory=list)  # (frame, why) of the first late frames
     missed_requests: int = 0
     resets: int = 0
     pushes: int = 0
@@ -280,6 +282,8 @@ class SimulatorService:
         self._declare()
         for r in self.robots.values():
             self._reset(r, r.spec)
+        gc.collect()
+        gc.freeze()  # what exists now is never scanned again: shorter collector pauses in the 100 Hz loop
         t0 = time.monotonic()
         first = True
         next_tick = t0 + FRAME_SECONDS
@@ -300,9 +304,13 @@ class SimulatorService:
                 for r in self.robots.values():
                     if r.frames > 1 and not r.answered.is_set():
                         r.missed_requests += 1
+                        if len(r.late_at) < 20:
+                            r.late_at.append((r.frame_no, "missed", round(time.monotonic() - t0, 2)))
                     self._step(r)
                     if time.monotonic() > slot_end:
                         r.late_frames += 1
+                        if len(r.late_at) < 20:
+                            r.late_at.append((r.frame_no, "late", round(time.monotonic() - t0, 2)))
                 self.ticks += 1
                 if time.monotonic() > slot_end:
                     self.tick_late += 1
@@ -328,7 +336,7 @@ class SimulatorService:
             all_lat += lat
             out["robots"][r.name] = {"frames": r.frames, "late_frames": r.late_frames,
                                      "missed_requests": r.missed_requests, "pushes": r.pushes,
-                                     "resets": r.resets, "latency_ms": _pct(lat)}
+                                     "resets": r.resets, "latency_ms": _pct(lat), "first_late": r.late_at}
         frames = sum(r.frames for r in self.robots.values())
         late = sum(r.late_frames for r in self.robots.values())
         missed = sum(r.missed_requests for r in self.robots.values())

@@ -3,7 +3,6 @@ controllers, supervisor, monitor), each test with its own router on a free port,
 bounded. Success is read from the simulator's ground truth, through the supervisor."""
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess

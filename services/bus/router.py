@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 import threading
@@ -33,6 +34,9 @@ def main(argv=None) -> int:
         cfg.insert_json5("mode", json.dumps("router"))
         cfg.insert_json5("listen/endpoints", json.dumps([args.listen or "tcp/127.0.0.1:7447"]))
         cfg.insert_json5("scouting/multicast/enabled", "false")
+        if os.environ.get("NAO_ZENOH_LOWLATENCY") == "1":
+            cfg.insert_json5("transport/unicast/lowlatency", "true")
+            cfg.insert_json5("transport/unicast/qos/enabled", "false")
     stop = threading.Event()
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda *_: stop.set())

@@ -13,6 +13,7 @@ or the interpreter can hang at exit.
 from __future__ import annotations
 
 import json
+import os
 import time
 from pathlib import Path
 
@@ -34,6 +35,9 @@ def config(path: str | Path | None = None, mode: str | None = None, connect: lis
         # reconnect within about half a second after a router restart (the default backs off to 4 s)
         cfg.insert_json5("connect/retry", json.dumps({"period_init_ms": 100, "period_max_ms": 500,
                                                       "period_increase_factor": 1.5}))
+        if os.environ.get("NAO_ZENOH_LOWLATENCY") == "1":  # experiment: see docs/services.md
+            cfg.insert_json5("transport/unicast/lowlatency", "true")
+            cfg.insert_json5("transport/unicast/qos/enabled", "false")
         return _auth(cfg, user, password)
     if mode is not None:
         cfg.insert_json5("mode", json.dumps(mode))
