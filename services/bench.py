@@ -61,40 +61,68 @@ def _getup_lockstep(scenario: str, seed: int, seconds: float, probe: _Probe | No
                     ) -> tuple[float, float, list[float]]:
     """Simulator and controller in lockstep for a get-up: (sim seconds of stepping, loop seconds, frame ms).
     With `probe` (the untimed rerun), also records the HipYawPitch gear residual and Bullet's share."""
-    from getup_core.messages import JointRequest
-    from services.runner import load_engine
-    from services.sim import scenarios as S
-    from services.sim.factory import TrialSpec, build
+    from services.engine_setup import load_engine
+    from services.loop import trial_loop
+    from services.sim.factory import TrialSpec
 
     engine = load_engine()
-    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed, solver=solver))
+    robot = _TimedRobot(probe)
     try:
-        f = sim.step(JointRequest(start.pose, S.get(scenario).hold))
+        t0 = time.perf_counter()
+        trial_loop(robot, TrialSpec(scenario=scenario, seed=seed, solver=solver), engine.step, int(round(seconds / 0.01)))
+        loop_s = time.perf_counter() - t0 - robot.reset_s
         if probe is not None:
-            bullet = sim._step_physics
+            probe.steps += robot.sim.physics_steps
+            probe.boosted += robot.sim.boosted_steps
+        return sum(robot.ms) / 1e3, loop_s, robot.ms
+    finally:
+        robot.close()
+
+
+class _TimedRobot:
+    """The in-process simulator with every `step` timed (and, with a probe, Bullet's share and the
+    HipYawPitch gear residual recorded); the set-up in `reset` is not part of the loop time."""
+
+    def __init__(self, probe: _Probe | None) -> None:
+        from services.robot import SimRobot
+
+        self.inner = SimRobot()
+        self.probe = probe
+        self.ms: list[float] = []
+        self.reset_s = 0.0
+
+    @property
+    def sim(self):
+        return self.inner.sim
+
+    def reset(self, spec):
+        t = time.perf_counter()
+        f = self.inner.reset(spec)
+        probe = self.probe
+        if probe is not None:
+            bullet = self.sim._step_physics
 
             def timed_physics():
-                t = time.perf_counter()
+                a = time.perf_counter()
                 bullet()
-                probe.physics_s += time.perf_counter() - t
-            sim._step_physics = timed_physics
-        step_s, ms = 0.0, []
-        t0 = time.perf_counter()
-        for _ in range(int(round(seconds / 0.01))):
-            req, _ = engine.step(f)
-            a = time.perf_counter()
-            f = sim.step(req)
-            d = time.perf_counter() - a
-            step_s += d
-            ms.append(d * 1e3)
-            if probe is not None:
-                probe.gaps.append(float(np.degrees(sim.gear_residual())))
-        if probe is not None:
-            probe.steps += sim.physics_steps
-            probe.boosted += sim.boosted_steps
-        return step_s, time.perf_counter() - t0, ms
-    finally:
-        sim.close()
+                probe.physics_s += time.perf_counter() - a
+            self.sim._step_physics = timed_physics
+        self.reset_s = time.perf_counter() - t
+        return f
+
+    def step(self, request):
+        a = time.perf_counter()
+        f = self.inner.step(request)
+        self.ms.append((time.perf_counter() - a) * 1e3)
+        if self.probe is not None:
+            self.probe.gaps.append(float(np.degrees(self.sim.gear_residual())))
+        return f
+
+    def truth(self):
+        return self.inner.truth()
+
+    def close(self) -> None:
+        self.inner.close()
 
 
 def _lying_held(scenario: str, seed: int, seconds: float, solver=None) -> tuple[float, float, list[float]]:

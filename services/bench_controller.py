@@ -12,27 +12,28 @@ import numpy as np
 
 
 def record(scenario: str, seed: int = 0, seconds: float = 7.0) -> list:
-    from services.runner import load_engine
-    from services.sim import scenarios as S
-    from services.sim.factory import TrialSpec, build
-    from getup_core.messages import JointRequest
+    from services.engine_setup import load_engine
+    from services.loop import trial_loop
+    from services.robot import SimRobot
+    from services.sim.factory import TrialSpec
 
     engine = load_engine()
-    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed))
+    frames = []
+
+    def controller(f):
+        frames.append(f)
+        return engine.step(f)
+
+    robot = SimRobot()
     try:
-        frames = []
-        f = sim.step(JointRequest(start.pose, S.get(scenario).hold))
-        for _ in range(int(seconds / 0.01)):
-            frames.append(f)
-            req, _ = engine.step(f)
-            f = sim.step(req)
+        trial_loop(robot, TrialSpec(scenario=scenario, seed=seed), controller, int(seconds / 0.01))
         return frames
     finally:
-        sim.close()
+        robot.close()
 
 
 def run(repeats: int = 5) -> dict:
-    from services.runner import load_engine
+    from services.engine_setup import load_engine
 
     recordings = {s: record(s) for s in ("back", "front")}
     times_us = []

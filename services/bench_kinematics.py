@@ -16,31 +16,34 @@ import numpy as np
 def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile: str = "none") -> dict:
     """Per-frame errors [mm] (both soles on the ground) of the two estimates, and which frames stood."""
     from getup_core.kinematics import SUPPORT_TOLERANCE_M, BodyModel, measured_com_foot
-    from getup_core.messages import JointRequest
     from services import figures as F
-    from services.runner import load_engine
-    from services.sim import scenarios as S
-    from services.sim.factory import TrialSpec, build
+    from services.engine_setup import load_engine
+    from services.loop import trial_loop
+    from services.robot import SimRobot
+    from services.sim.factory import TrialSpec
 
     body = BodyModel.from_figures(F.figures())
     engine = load_engine()
-    sim, start, _ = build(TrialSpec(scenario=scenario, seed=seed, profile=profile))
+    robot = SimRobot()
     fused, true_o, standing = [], [], []
+
+    def observe(k, f, req, st, gt) -> bool:
+        sim = robot.sim
+        h = sim.true_sole_corners() @ sim.up
+        if h.max() - h.min() > SUPPORT_TOLERANCE_M:
+            return False
+        truth = sim.true_com_foot()
+        pitch, roll = sim.true_angles()
+        fused.append(float(np.hypot(*(measured_com_foot(body, f.q, f.torso_pitch, f.torso_roll) - truth))))
+        true_o.append(float(np.hypot(*(measured_com_foot(body, f.q, pitch, roll) - truth))))
+        standing.append(st.state == "standing")
+        return False
+
     try:
-        f = sim.step(JointRequest(start.pose, S.get(scenario).hold))
-        for _ in range(int(seconds / 0.01)):
-            req, st = engine.step(f)
-            f = sim.step(req)
-            h = sim.true_sole_corners() @ sim.up
-            if h.max() - h.min() > SUPPORT_TOLERANCE_M:
-                continue
-            truth = sim.true_com_foot()
-            pitch, roll = sim.true_angles()
-            fused.append(float(np.hypot(*(measured_com_foot(body, f.q, f.torso_pitch, f.torso_roll) - truth))))
-            true_o.append(float(np.hypot(*(measured_com_foot(body, f.q, pitch, roll) - truth))))
-            standing.append(st.state == "standing")
+        trial_loop(robot, TrialSpec(scenario=scenario, seed=seed, profile=profile), engine.step,
+                   int(seconds / 0.01), observe)
     finally:
-        sim.close()
+        robot.close()
     return {"fused": np.array(fused), "true_orientation": np.array(true_o), "standing": np.array(standing, bool)}
 
 

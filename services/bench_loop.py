@@ -7,6 +7,10 @@ over again a while after they stand (`--falls random`), so the controllers run g
 stands. Latency: from the simulator's send of frame k to its receipt of the request echoing k.
 A frame is late when it was published after its 10 ms slot or its answer had not arrived by the
 next tick (services/simulator_service.py).
+
+A canary process runs beside it, sleeping 1 ms at a time and noting every gap over 5 ms: a stall
+of the machine (this VM's hypervisor or neighbours), not of the services. `machine_stalls` counts
+them and how many of the listed late frames fell in or just after one.
 """
 from __future__ import annotations
 
@@ -18,21 +22,53 @@ from pathlib import Path
 from . import up
 
 
+CANARY = """
+import json, sys, time
+end = time.monotonic() + float(sys.argv[1]); prev = time.monotonic(); gaps = []
+while prev < end:
+    time.sleep(0.001)
+    now = time.monotonic()
+    if now - prev > 0.005:
+        gaps.append((prev, now))
+    prev = now
+print(json.dumps(gaps))
+"""
+
+
+def _explained(late: list, gaps: list, before: float = 0.02, after: float = 0.1) -> int:
+    """Late frames that fall in or just after a stall the canary saw (a stall of the machine: the
+    canary is another process that only sleeps 1 ms at a time)."""
+    return sum(1 for x in late if any(a - before <= x[3] <= b + after for a, b in gaps))
+
+
 def run(robots: int, seconds: float, seed: int = 0) -> dict:
+    import json
+    import subprocess
+    import sys
+
     from .bench import reference_loop_ms
 
     ref = reference_loop_ms()
     with tempfile.TemporaryDirectory(prefix="nao-bench-loop-") as d:
         system = up.build(robots, Path(d), falls="random", monitor=False, record=False, supervisor=False,
                           truth_detail=False, seed=seed)
+        canary = subprocess.Popen([sys.executable, "-c", CANARY, str(seconds + 5.0)], stdout=subprocess.PIPE, text=True)
         t0 = time.monotonic()
         summary = up.run(system, seconds + 3.0, quiet=True)  # about 3 s of start-up before frames flow
         wall = time.monotonic() - t0
+        gaps = json.loads(canary.communicate(timeout=30)[0] or "[]")
     loop = summary["loop"]
     frames = loop.get("frames") or 0
+    late = [x for v in (loop.get("per_robot") or {}).values() for x in (v.get("first_late") or [])]
+    for v in (loop.get("per_robot") or {}).values():
+        v["first_late"] = [x[:3] for x in (v.get("first_late") or [])[:20]]
     return {"benchmark": "loop", "robots": robots, "seconds": seconds, "wall_s": round(wall, 1),
             "cpus": os.cpu_count(), "frames": frames, "latency_ms": loop.get("latency_ms"),
             "late_frames": loop.get("late_frames"), "missed_requests": loop.get("missed_requests"),
-            "late_share": loop.get("late_share"), "per_robot": loop.get("per_robot"),
+            "late_share": loop.get("late_share"),
+            "machine_stalls": {"count": len(gaps), "max_ms": round(max((b - a for a, b in gaps), default=0) * 1e3, 1),
+                               "over_10ms": sum(1 for a, b in gaps if b - a > 0.01),
+                               "late_or_missed_listed": len(late), "of_which_during_a_stall": _explained(late, gaps)},
+            "per_robot": loop.get("per_robot"),
             "controller_step_ms": {k: (v or {}).get("step_ms") for k, v in summary["controllers"].items()},
             "restarts": summary["restarts"], "reference_loop_ms": {"before": ref, "after": reference_loop_ms()}}

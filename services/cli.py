@@ -427,7 +427,8 @@ def cmd_up(args) -> int:
                       rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
                       monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
                       prefix=args.prefix)
-    print(f"up: router on {system.endpoint}; {args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
+    print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
+          f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
     print(json.dumps({k: summary[k] for k in ("robots", "loop", "restarts", "recording")}, indent=1))
     _write_json(args.json, summary)
@@ -553,7 +554,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--mode", default="realtime", choices=("realtime", "lockstep"))
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--randomize", default="none", metavar="PROFILE")
-    p.add_argument("--port", type=int, default=None, help="router port on 127.0.0.1 (default: a free one)")
+    p.add_argument("--port", type=int, default=None, help="router port on 127.0.0.1 (default 7447 if free, else any free one)")
     p.add_argument("--prefix", default="", help="key prefix")
     p.add_argument("--out", default="out/up", help="logs, counters and the recording go here")
     p.add_argument("--no-monitor", action="store_true", help="no terminal table")

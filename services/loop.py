@@ -1,8 +1,8 @@
 """The one trial loop: controller and robot in lockstep, frame by frame, until someone is done.
 
     frame = robot.reset(spec)
-    repeat: request, status = controller(frame); frame = robot.step(request); truth = robot.truth()
-            observe(k, frame, request, status, truth) -> True stops
+    repeat: request, status = controller(frame); frame = robot.step(request)
+            observe(k, frame, request, status, robot.truth()) -> True stops   (truth only when observed)
 
 The robot may be the simulator in this process or one over the bus (services/robot.py); the
 controller is any callable from a frame to (JointRequest, Status), normally `GetUpEngine.step`.
@@ -25,8 +25,7 @@ def trial_loop(robot, spec, controller: Callable[[SensorFrame], tuple[JointReque
     while k < max_frames:
         req, status = controller(frame)
         frame = robot.step(req)
-        truth = robot.truth()
         k += 1
-        if observe is not None and observe(k - 1, frame, req, status, truth):
+        if observe is not None and observe(k - 1, frame, req, status, robot.truth()):
             break
     return k

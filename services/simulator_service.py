@@ -80,7 +80,7 @@ class _Robot:
     latencies_ms: list = field(default_factory=list)
     frames: int = 0
     late_frames: int = 0
-    late_at: list = field(default_factory=list)  # (frame, why) of the first late frames
+    late_at: list = field(default_factory=list)  # (frame, late|missed, loop time, monotonic time) of the first 500
     missed_requests: int = 0
     resets: int = 0
     pushes: int = 0
@@ -304,13 +304,13 @@ class SimulatorService:
                 for r in self.robots.values():
                     if r.frames > 1 and not r.answered.is_set():
                         r.missed_requests += 1
-                        if len(r.late_at) < 20:
-                            r.late_at.append((r.frame_no, "missed", round(time.monotonic() - t0, 2)))
+                        if len(r.late_at) < 500:
+                            r.late_at.append((r.frame_no, "missed", round(time.monotonic() - t0, 2), time.monotonic()))
                     self._step(r)
                     if time.monotonic() > slot_end:
                         r.late_frames += 1
-                        if len(r.late_at) < 20:
-                            r.late_at.append((r.frame_no, "late", round(time.monotonic() - t0, 2)))
+                        if len(r.late_at) < 500:
+                            r.late_at.append((r.frame_no, "late", round(time.monotonic() - t0, 2), time.monotonic()))
                 self.ticks += 1
                 if time.monotonic() > slot_end:
                     self.tick_late += 1

@@ -31,6 +31,18 @@ def free_port() -> int:
         return s.getsockname()[1]
 
 
+def default_port(preferred: int = 7447) -> int:
+    """The embedded default's router port if it is free (so `nao-getup monitor` in another terminal
+    finds the system without options), else any free port."""
+    with socket.socket() as s:
+        try:
+            s.bind(("127.0.0.1", preferred))
+            return preferred
+        except OSError:
+            pass
+    return free_port()
+
+
 @dataclass
 class Service:
     name: str
@@ -128,7 +140,7 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
           rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
           monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
           controllers: bool = True, prefix: str = "", truth_detail: bool = True) -> System:
-    system = System(port or free_port(), out, prefix)
+    system = System(port or default_port(), out, prefix)
     system.add("router", "services.bus.router", ["--listen", system.endpoint], bus=False)
     sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile,
                 "--stats", str(out / "sim_stats.json")]

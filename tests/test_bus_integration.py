@@ -301,3 +301,31 @@ def test_controller_hot_reload_keeps_the_good_set_and_takes_a_good_edit(tmp_path
     finally:
         svc.close()
         s.close()
+
+
+def test_up_restarts_a_crashed_service(tmp_path):
+    with system(tmp_path, [("ctl-r1", CTL, ["--robot", "r1"])]) as (s, session):
+        start_all(s)
+        ctl = s.get("ctl-r1")
+        time.sleep(2.0)
+        ctl.proc.send_signal(signal.SIGKILL)
+        ctl.proc.wait(5)
+        assert s.watch() == ["ctl-r1"] and ctl.restarts == 1
+        assert ctl.proc.poll() is None, "running again"
+
+
+def test_up_stops_cleanly_on_ctrl_c_and_writes_its_summary(tmp_path):
+    out = tmp_path / "up"
+    summary = tmp_path / "s.json"
+    p = subprocess.Popen([sys.executable, "-m", "services.cli", "up", "--robots", "1", "--scenario", "back",
+                          "--duration", "300", "--no-monitor", "--out", str(out), "--json", str(summary)],
+                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    time.sleep(12.0)
+    p.send_signal(signal.SIGINT)
+    text, _ = p.communicate(timeout=60)
+    assert p.returncode == 0, text
+    data = __import__("json").loads(summary.read_text())
+    assert data["robots"]["r1"]["falls"] >= 1 and data["loop"]["frames"] > 100
+    assert data["seconds"] < 60, "stopped on Ctrl-C, not at --duration"
+    left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True).stdout.split()
+    assert not left, f"processes left: {left}"
