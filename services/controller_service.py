@@ -45,18 +45,6 @@ def _mtimes(directory: Path) -> tuple:
     return tuple(sorted((p.name, p.stat().st_mtime_ns, p.stat().st_size) for p in directory.glob("*.yaml")))
 
 
-def _direct(fn):
-    """Run the callback on Zenoh's receiving thread instead of a Python relay thread (one thread
-    hop less per frame; NAO_ZENOH_INDIRECT=1 restores the default for comparison)."""
-    import os
-
-    import zenoh
-
-    if os.environ.get("NAO_ZENOH_INDIRECT") == "1":
-        return fn
-    return zenoh.handlers.Callback(fn, indirect=False)
-
-
 class ControllerService:
     def __init__(self, session, robot: str, keys: Keys = Keys(), motions_dir: str | Path | None = None,
                  ablate: tuple[str, ...] = (), hold_after_s: float = 0.1, reload_s: float = 0.5) -> None:
@@ -94,11 +82,12 @@ class ControllerService:
     # ------------------------------------------------------------------ bus
     def start(self) -> None:
         s = self.session
-        self.pub_req = s.declare_publisher(self.keys.joint_request(self.robot))
+        self.pub_req = zs.loop_publisher(s, self.keys.joint_request(self.robot))
         self.pub_status = s.declare_publisher(self.keys.status(self.robot))
-        self._decl.append(s.declare_subscriber(self.keys.sensors(self.robot), _direct(self._on_frame)))
+        self._decl.append(s.declare_subscriber(self.keys.sensors(self.robot), zs.direct(self._on_frame)))
         self._decl.append(s.declare_queryable(self.keys.stats("controller", self.robot), self._on_stats))
         self._decl.append(s.liveliness().declare_token(self.keys.alive(self.robot, "controller")))
+        self._signature = _mtimes(self.library.directory)  # before the thread starts: an edit from now on is seen
         self._threads = [threading.Thread(target=self._watch, daemon=True, name="controller-watch")]
         for t in self._threads:
             t.start()
@@ -150,7 +139,7 @@ class ControllerService:
 
     # ------------------------------------------------------------------ watchdog: safe hold, reload
     def _watch(self) -> None:
-        sig = _mtimes(self.library.directory)
+        sig = self._signature
         next_reload = time.monotonic() + self.reload_s
         while not self.stop.wait(0.1):
             now = time.monotonic()

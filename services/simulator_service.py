@@ -121,9 +121,9 @@ class SimulatorService:
         self._limits = limits()
         s = self.session
         for r in self.robots.values():
-            r.pub_sensors = s.declare_publisher(self.keys.sensors(r.name))
+            r.pub_sensors = zs.loop_publisher(s, self.keys.sensors(r.name))
             r.pub_truth = s.declare_publisher(self.keys.truth(r.name))
-            self._decl.append(s.declare_subscriber(self.keys.joint_request(r.name), self._on_request(r)))
+            self._decl.append(s.declare_subscriber(self.keys.joint_request(r.name), zs.direct(self._on_request(r))))
             self._decl.append(s.declare_subscriber(self.keys.sim_cmd(r.name), self._on_cmd(r)))
             self._decl.append(s.declare_queryable(self.keys.sim_reset(r.name), self._on_reset_query(r)))
             self._decl.append(s.liveliness().declare_token(self.keys.alive(r.name, "sim")))

@@ -82,3 +82,23 @@ def add_arguments(ap) -> None:
 def from_args(args):
     return open_session(config(args.zenoh, connect=args.connect, listen=args.listen, user=args.user,
                                password=args.password))
+
+
+def direct(fn):
+    """Run a subscriber's callback on Zenoh's receiving thread instead of a Python relay thread
+    (one thread hop less per message; for the 100 Hz loop's hot callbacks, which only decode, step
+    and publish or store and signal). NAO_ZENOH_INDIRECT=1 restores Zenoh's default for comparison."""
+    import zenoh
+
+    if os.environ.get("NAO_ZENOH_INDIRECT") == "1":
+        return fn
+    return zenoh.handlers.Callback(fn, indirect=False)
+
+
+def loop_publisher(session, key: str):
+    """A publisher for the 100 Hz loop: sent at once (express, no batching), real-time priority."""
+    import zenoh
+
+    if os.environ.get("NAO_ZENOH_EXPRESS") == "0":  # Zenoh's defaults, for comparison
+        return session.declare_publisher(key)
+    return session.declare_publisher(key, express=True, priority=zenoh.Priority.REAL_TIME)
