@@ -446,14 +446,16 @@ def cmd_plot(args) -> int:
     return 0
 
 
-def cmd_service(args) -> int:
-    """Run one service in this process (what `up` starts as separate processes)."""
+SERVICES = {"router": "services.bus.router", "sim-service": "services.simulator_service",
+            "controller": "services.controller_service", "supervisor": "services.supervisor_service",
+            "monitor": "services.monitor_service"}
+
+
+def run_service(name: str, argv: list[str]) -> int:
+    """Run one service in this process (what `up` starts as separate processes); it parses its own options."""
     import importlib
 
-    module = {"router": "services.bus.router", "sim-service": "services.simulator_service",
-              "controller": "services.controller_service", "supervisor": "services.supervisor_service",
-              "monitor": "services.monitor_service"}[args.cmd]
-    return importlib.import_module(module).main(args.rest)
+    return int(importlib.import_module(SERVICES[name]).main(argv) or 0)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -574,13 +576,14 @@ def build_parser() -> argparse.ArgumentParser:
                        ("controller", "the controller service for one robot"),
                        ("supervisor", "fall detection and the league's rules"),
                        ("monitor", "live table, Foxglove WebSocket, MCAP recording")):
-        p = sub.add_parser(name, help=desc, add_help=False)
-        p.add_argument("rest", nargs=argparse.REMAINDER)
-        p.set_defaults(fn=cmd_service)
+        sub.add_parser(name, help=desc + f" (nao-getup {name} -h for its options)", add_help=False)
     return ap
 
 
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else argv
+    if argv and argv[0] in SERVICES:
+        return run_service(argv[0], argv[1:])
     ap = build_parser()
     args = ap.parse_args(argv)
     try:

@@ -187,7 +187,7 @@ def main(argv=None) -> int:
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     try:
         session = zs.from_args(args)
-    except RuntimeError as e:
+    except (ValueError, RuntimeError) as e:
         print(f"monitor: {e}", file=sys.stderr)
         return 2
     svc = MonitorService(session, Keys(args.prefix), args.record, args.foxglove_port, args.foxglove_host)

@@ -411,10 +411,10 @@ def main(argv=None) -> int:
         for s in specs.values():
             s.validate()
         fs = FallSchedule.parse(args.falls)
-    except ValueError as e:
+        session = zs.from_args(args)
+    except (ValueError, RuntimeError) as e:
         print(f"sim-service: {e}", file=sys.stderr)
         return 2
-    session = zs.from_args(args)
     svc = SimulatorService(session, specs, Keys(args.prefix), args.mode, fs, args.seed, args.lockstep_timeout,
                            truth_detail=args.truth_detail)
     for sig in (signal.SIGINT, signal.SIGTERM):

@@ -99,3 +99,23 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     for g in d["getups"]:
         assert set(g["temperatures_C"]) >= {"LKneePitch", "RAnklePitch", "LHipYawPitch"}
     assert d["getups"][1]["temperatures_C"]["LKneePitch"] >= d["getups"][0]["temperatures_C"]["LKneePitch"]
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["up", "--robots", "0"], "--robots 0: choose 1..64"),
+    (["up", "--rules", "spl1999"], "--rules 'spl1999'"),
+    (["up", "--scenario", "upside-down"], "--scenario 'upside-down'"),
+    (["up", "--falls", "often"], "--falls 'often'"),
+    (["plot", "missing.mcap"], "missing.mcap: no such recording"),
+    (["bench", "loop", "--robots", "99"], "--robots 99: choose 1..64"),
+    (["controller", "--robot", "R 1"], "robot id 'R 1'"),
+    (["controller", "--ablate", "luck"], "--ablate 'luck'"),
+    (["supervisor", "--rules", "nope"], "--rules 'nope'"),
+    (["supervisor", "--penalty-s", "-1"], "--penalty-s -1"),
+    (["sim-service", "--robots", "0"], "--robots 0: choose 1..64"),
+    (["sim-service", "--falls", "often"], "--falls 'often'"),
+    (["monitor", "--zenoh", "nowhere.json5"], "--zenoh nowhere.json5"),
+    (["router", "--zenoh", "nowhere.json5"], "--zenoh nowhere.json5"),
+])
+def test_services_bad_input_one_line_exit_2(argv, needle):
+    assert_one_line_error(argv, needle)

@@ -23,7 +23,13 @@ def main(argv=None) -> int:
 
     zenoh.init_log_from_env_or("error")
     if args.zenoh:
-        cfg = zenoh.Config.from_file(args.zenoh)
+        from .session import load_file
+
+        try:
+            cfg = load_file(args.zenoh)
+        except ValueError as e:
+            print(f"router: {e}", file=sys.stderr)
+            return 2
         users = json.loads(cfg.get_json("transport/auth/usrpwd/dictionary_file") or "null")
         if users and not Path(users).is_absolute():  # relative to the config file, not to the cwd
             cfg.insert_json5("transport/auth/usrpwd/dictionary_file", json.dumps(str(Path(args.zenoh).parent / users)))
@@ -40,7 +46,11 @@ def main(argv=None) -> int:
     stop = threading.Event()
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda *_: stop.set())
-    session = open_session(cfg, attempts=1)
+    try:
+        session = open_session(cfg, attempts=1)
+    except RuntimeError as e:
+        print(f"router: {e}", file=sys.stderr)
+        return 2
     print("router: up", flush=True)
     try:
         while not stop.wait(0.2):

@@ -25,7 +25,7 @@ def config(path: str | Path | None = None, mode: str | None = None, connect: lis
     import zenoh
 
     if path is not None:
-        cfg = zenoh.Config.from_file(str(path))
+        cfg = load_file(path)
     else:
         cfg = zenoh.Config()
         cfg.insert_json5("mode", json.dumps(mode or "peer"))
@@ -46,6 +46,16 @@ def config(path: str | Path | None = None, mode: str | None = None, connect: lis
     if listen is not None:
         cfg.insert_json5("listen/endpoints", json.dumps(listen))
     return _auth(cfg, user, password)
+
+
+def load_file(path: str | Path):
+    """A Zenoh config file; ValueError naming the file when it cannot be read or parsed."""
+    import zenoh
+
+    try:
+        return zenoh.Config.from_file(str(path))
+    except Exception as e:  # zenoh.ZError
+        raise ValueError(f"--zenoh {path}: {str(e).split(' at ')[0]}") from None
 
 
 def _auth(cfg, user, password):
