@@ -128,9 +128,10 @@ class System:
         return restarted
 
     def stop(self) -> None:
-        """Stop the simulator first (no more frames), then the others, the router last."""
+        """Stop the simulator first (no more frames), then the supervisor and the monitor (so that a
+        controller's shutdown is not reported as a lost controller), the controllers, the router last."""
         self.stopping = True
-        order = sorted(self.services, key=lambda s: {"sim": 0, "router": 9}.get(s.name, 1 if s.name.startswith("ctl") else 2))
+        order = sorted(self.services, key=lambda s: {"sim": 0, "router": 9}.get(s.name, 2 if s.name.startswith("ctl") else 1))
         for s in order:
             s.stop()
             s.close()
