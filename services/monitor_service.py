@@ -51,7 +51,7 @@ class _Row:
     keyframe: str | None = None
     attempt: int = 0
     time: float = 0.0
-    last_fall: float | None = None
+    last_fall: float | None = None  # monotonic time the last fall event arrived
     penalties: int = 0
     referee: str = "-"
     frame_sent: dict = field(default_factory=dict)  # frame -> send ns
@@ -160,7 +160,7 @@ class MonitorService:
             row.state, row.motion, row.attempt = msg.state, msg.motion, msg.attempt
             row.keyframe = msg.keyframe_name
         elif topic == "supervisor/events" and msg.kind == "fall":
-            row.last_fall = msg.time
+            row.last_fall = time.monotonic()  # the monitor's clock: robot clocks restart when a robot is reset
 
     def table(self) -> str:
         lines = [f"{'robot':6s} {'state':11s} {'motion':18s} {'keyframe':22s} {'att':>3s} {'since fall':>10s} "
@@ -169,7 +169,7 @@ class MonitorService:
             for name, r in sorted(self.rows.items()):
                 lat = sorted(r.latency_ms)
                 lat_s = f"{lat[len(lat) // 2]:.2f}/{lat[-1]:.2f} ms" if lat else "-"
-                since = f"{r.time - r.last_fall:.1f} s" if r.last_fall is not None and r.time >= r.last_fall else "-"
+                since = f"{time.monotonic() - r.last_fall:.1f} s" if r.last_fall is not None else "-"
                 lines.append(f"{name:6s} {r.state:11s} {(r.motion or '-')[:18]:18s} {(r.keyframe or '-')[:22]:22s} "
                              f"{r.attempt:3d} {since:>10s} {r.referee:10s} {r.penalties:3d} {lat_s:>16s}")
         return "\n".join(lines)

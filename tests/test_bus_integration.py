@@ -329,3 +329,46 @@ def test_up_stops_cleanly_on_ctrl_c_and_writes_its_summary(tmp_path):
     assert data["seconds"] < 60, "stopped on Ctrl-C, not at --duration"
     left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True).stdout.split()
     assert not left, f"processes left: {left}"
+
+
+def test_controller_holds_a_safe_request_when_frames_stop(tmp_path):
+    """After 100 ms without frames: its last request, stiffness capped at the stand's, frame -1,
+    status 'hold', inside the joint limits; every answer before echoed its frame."""
+    from services import up
+    from services.bus import session as zs
+    from services.controller_service import ControllerService
+    from tests.helpers import frame
+
+    ep = f"tcp/127.0.0.1:{up.free_port()}"
+    s = zs.open_session(zs.config(connect=[], listen=[ep]))
+    watcher = zs.open_session(zs.config(connect=[ep]))
+    reqs = Collector(watcher, K.joint_request("r1"), "joint_request")
+    stats_ = Collector(watcher, K.status("r1"), "getup_status")
+    svc = ControllerService(s, "r1")
+    svc.start()
+    time.sleep(0.5)
+
+    class Sample:
+        def __init__(self, p):
+            self.payload = type("P", (), {"to_bytes": lambda _s: p})()
+
+    try:
+        for k in range(1, 60):
+            svc._on_frame(Sample(wire.encode("sensor_frame", frame(90.0, n=k, t=k * 0.01))))
+            time.sleep(0.002)
+        assert reqs.wait_for(lambda m: m.frame == 59, 5)
+        hold = reqs.wait_for(lambda m: m.frame == -1, 2)
+        assert hold, "a hold within 2 s of the last frame"
+        assert hold[0] - max(t for t, m in reqs.items if m.frame == 59) >= 0.09
+        last = next(m for _, m in reqs.items if m.frame == 59)
+        h = hold[1]
+        assert np.allclose(h.angles, last.angles)
+        assert np.all(h.stiffness <= np.minimum(last.stiffness, svc.engine.stand_stiffness) + 1e-12)
+        lim = svc.engine.limits
+        assert lim.violations(h.angles) == 0
+        assert stats_.wait_for(lambda m: m.state == "hold", 2)
+        assert [m.frame for _, m in reqs.items if m.frame >= 0] == list(range(1, 60))
+    finally:
+        svc.close()
+        watcher.close()
+        s.close()
