@@ -249,15 +249,10 @@ class GetUpEngine:
                  geometry: ArmGeometry = ArmGeometry(), first_motion: str | None = None,
                  body: BodyModel | None = None) -> None:
         """body: the robot's kinematic model, needed by the balancer (without it, no balancing)."""
-        if config.stand_motion not in motions:
-            raise ValueError(f"motion set has no {config.stand_motion!r} motion")
-        self.motions = motions
         self.limits = limits
         self.cfg = config
+        self.set_motions(motions)
         self.geometry = geometry
-        stand = motions[config.stand_motion].keyframes()[-1]
-        self.stand_pose = np.where(np.isnan(stand.targets), 0.0, stand.targets)
-        self.stand_stiffness = motions[config.stand_motion].stiffness.copy()
         if first_motion is not None and first_motion not in motions:
             raise ValueError(f"unknown motion {first_motion!r}")
         self.first_motion = first_motion  # testing aid: the first decision plays this motion
@@ -308,7 +303,7 @@ class GetUpEngine:
     def _enter(self, state: str) -> None:
         self.status.state = state
         self.state_t = 0.0
-        self.rest = falls.RestDetector(math.radians(self.cfg.rest_rate_deg_s), self.cfg.rest_frames)
+        self.rest.reset()
         self.unloaded_t = 0.0
         if state not in ("getting_up", "settling"):
             self.status.keyframe = self.status.keyframe_name = self.status.waiting_for = None

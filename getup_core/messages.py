@@ -132,8 +132,11 @@ def _str(d: dict, key: str, what: str, optional: bool = False, choices: tuple | 
     return v
 
 
-def _bad(what: str, key: str):
-    raise ValueError(f"{what}: field {key!r} has the wrong type")
+def _bool(d: dict, key: str, what: str, default: bool = False) -> bool:
+    v = d.get(key, default)
+    if not isinstance(v, bool):
+        raise ValueError(f"{what}: field {key!r} is not true or false")
+    return v
 
 
 def _floats(a) -> list[float]:
@@ -179,24 +182,17 @@ class SensorFrame:
         return d
 
     @classmethod
-    def from_dict(cls, d: dict, finite: bool = True) -> "SensorFrame":
-        """Build a frame from a decoded dict; raises ValueError naming the bad field.
-        finite=False lets NaN through (the engine's own frame check counts such frames)."""
+    def from_dict(cls, d: dict) -> "SensorFrame":
+        """Build a frame from a decoded dict; raises ValueError naming the bad field."""
         what = "sensor frame"
         _mapping(d, what)
         for f in fields(cls):
             _get(d, f.name, what)
-        if finite:
-            kw = _vecs(d, cls.SPEC, what)
-        else:
-            kw = {k: _vec(d, k, cls.SIZES[k], *cls.RANGES[k], what, finite=False) for k in cls.VECTORS}
+        kw = _vecs(d, cls.SPEC, what)
         kw["frame"] = _int(d, "frame", 0, 2**62, what)
         kw["time"] = _num(d, "time", 0.0, TIME_MAX, what)
-        if finite:
-            kw["torso_pitch"] = _num(d, "torso_pitch", -math.pi - 1e-6, math.pi + 1e-6, what)
-            kw["torso_roll"] = _num(d, "torso_roll", -math.pi - 1e-6, math.pi + 1e-6, what)
-        else:
-            kw["torso_pitch"], kw["torso_roll"] = float(d["torso_pitch"]), float(d["torso_roll"])
+        kw["torso_pitch"] = _num(d, "torso_pitch", -math.pi - 1e-6, math.pi + 1e-6, what)
+        kw["torso_roll"] = _num(d, "torso_roll", -math.pi - 1e-6, math.pi + 1e-6, what)
         return cls(**kw)
 
 
@@ -324,7 +320,7 @@ class GroundTruth:
                    torso_angular_velocity=_vec(d, "torso_angular_velocity", 3, -1e3, 1e3, what),
                    frame=_int(d, "frame", -1, 2**62, what) if "frame" in d else -1,
                    com_foot=None if d.get("com_foot") is None else tuple(_vec(d, "com_foot", 2, -1e5, 1e5, what)),
-                   disturbed=bool(d.get("disturbed", False)) if isinstance(d.get("disturbed", False), bool) else _bad(what, "disturbed"))
+                   disturbed=_bool(d, "disturbed", what))
 
 
 # ---------------------------------------------------------------------- supervisor

@@ -53,11 +53,11 @@ def decode_raw(payload: bytes, kind: str | None = None) -> dict:
     return d
 
 
-def decode(kind: str, payload: bytes, **kw):
+def decode(kind: str, payload: bytes):
     d = decode_raw(payload, kind)
     d = {k: v for k, v in d.items() if k not in ("v", "msg")}
     try:
-        return MESSAGES[kind].from_dict(d, **kw)
+        return MESSAGES[kind].from_dict(d)
     except ValueError as e:
         raise WireError(str(e)) from None
 
