@@ -24,7 +24,6 @@ import argparse
 import gc
 import json
 import logging
-import signal
 import sys
 import threading
 import time
@@ -103,11 +102,8 @@ class ControllerService:
                 pass
 
     def _on_frame(self, sample) -> None:
-        key = self.keys.sensors(self.robot)
-        try:
-            frame = wire.decode("sensor_frame", sample.payload.to_bytes())
-        except wire.WireError as e:
-            self.drops.drop(key, e)
+        frame = self.drops.decode("sensor_frame", sample)
+        if frame is None:
             return
         t0 = time.perf_counter()
         with self.lock:
@@ -203,20 +199,9 @@ def main(argv=None) -> int:
         session.close()
         print(f"controller: {e}", file=sys.stderr)
         return 2
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: svc.stop.set())
     gc.collect()
     gc.freeze()  # the loaded motions and the engine are never scanned again: shorter collector pauses
-    svc.start()
-    try:
-        while not svc.stop.wait(0.2):
-            pass
-    finally:
-        svc.close()
-        session.close()
-        if args.stats:
-            Path(args.stats).write_text(json.dumps(svc.stats(), indent=1))
-    return 0
+    return zs.serve(svc, session, on_exit=lambda: args.stats and Path(args.stats).write_text(json.dumps(svc.stats(), indent=1)))
 
 
 if __name__ == "__main__":

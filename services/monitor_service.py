@@ -18,7 +18,6 @@ import argparse
 import json
 import logging
 import math
-import signal
 import sys
 import threading
 import time
@@ -85,6 +84,7 @@ class MonitorService:
                 self.writer = foxglove.open_mcap(self.record_path, allow_overwrite=True)
             if self.foxglove_port is not None:
                 self.server = foxglove.start_server(name="nao-getup", host=self.foxglove_host, port=self.foxglove_port)
+                log.info("Foxglove WebSocket on ws://%s:%d", self.foxglove_host, self.server.port)
         self._decl.append(self.session.declare_subscriber(self.keys.everything(), self._on_sample))
         self._decl.append(self.session.declare_queryable(self.keys.stats("monitor"), self._on_stats))
 
@@ -125,10 +125,8 @@ class MonitorService:
         kind = TOPIC_KIND.get(topic)
         if kind is None:
             return  # commands, queries' replies, stats: not recorded
-        try:
-            msg = wire.decode(kind, sample.payload.to_bytes())
-        except wire.WireError as e:
-            self.drops.drop(key, e)
+        msg = self.drops.decode(kind, sample)
+        if msg is None:
             return
         att = wire.read_attachment(sample.attachment)
         d = msg.to_dict()
@@ -191,22 +189,12 @@ def main(argv=None) -> int:
         print(f"monitor: {e}", file=sys.stderr)
         return 2
     svc = MonitorService(session, Keys(args.prefix), args.record, args.foxglove_port, args.foxglove_host)
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: svc.stop.set())
-    svc.start()
-    if svc.port is not None:
-        print(f"monitor: Foxglove WebSocket on ws://{args.foxglove_host}:{svc.port}", flush=True)
     tty = sys.stdout.isatty()
-    t0 = time.monotonic()
-    try:
-        while not svc.stop.wait(args.every):
-            print(("\x1b[2J\x1b[H" if tty else "") + svc.table() + ("" if tty else "\n"), flush=True)
-            if args.duration is not None and time.monotonic() - t0 >= args.duration:
-                break
-    finally:
-        svc.close()
-        session.close()
-    return 0
+
+    def tick() -> None:
+        print(("\x1b[2J\x1b[H" if tty else "") + svc.table() + ("" if tty else "\n"), flush=True)
+
+    return zs.serve(svc, session, every=args.every, tick=tick, duration=args.duration)
 
 
 if __name__ == "__main__":

@@ -29,13 +29,12 @@ def read(path: str | Path, robot: str) -> list[dict]:
     lives: list[dict] = []
     cur: dict = {}
     last = None
-    base = f"/nao/{robot}/"
+    base = f"/nao/{robot}/"  # after the deployment's prefix, if any
     with open(path, "rb") as f:
         for _schema, channel, message in make_reader(f).iter_messages(log_time_order=True):
-            topic = channel.topic
-            if not topic.startswith(base) and f"/nao/{robot}/" not in topic:
+            if base not in channel.topic:
                 continue
-            kind = topic.split(f"/nao/{robot}/", 1)[1]
+            kind = channel.topic.split(base, 1)[1]
             d = json.loads(message.data)
             frame = d.get("frame", -1)
             if kind == "sensors":
@@ -69,7 +68,7 @@ def episodes(life: dict) -> list[list[int]]:
 
 def trace_of(life: dict, frames: list[int], pad_before: float = 0.5, pad_after: float = 1.5):
     """A runner Trace of the get-up in these frames of a life, or None when it never got up."""
-    from .runner import Trace
+    from .trace import Trace
 
     up = [f for f in frames if (life[f].get("getup/status") or {}).get("state") == "getting_up"]
     if not up:

@@ -8,7 +8,6 @@ of itself.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from pathlib import Path
 
 from getup_core.compensation import lag
@@ -20,44 +19,11 @@ from getup_core.kinematics import measured_com_foot
 from .sim import scenarios as S
 from .engine_setup import ABLATIONS, load_engine  # noqa: F401  (re-exported)
 from .loop import trial_loop
+from .trace import Trace, keyframe_ends  # noqa: F401  (re-exported)
 from .robot import SimRobot
 from .sim.factory import TrialSpec
 
 MAX_SECONDS = 35.0  # the judge decides sooner: a stand within 20 s, its 1 s hold and the 3 s watch
-
-
-@dataclass
-class Trace:
-    t: list = field(default_factory=list)
-    pitch_imu: list = field(default_factory=list)
-    pitch_true: list = field(default_factory=list)
-    hyp_lag: list = field(default_factory=list)
-    state: list = field(default_factory=list)
-    keyframe: list = field(default_factory=list)
-    motion: list = field(default_factory=list)
-    keyframe_name: list = field(default_factory=list)
-    attempt: list = field(default_factory=list)
-    com_foot: list = field(default_factory=list)  # the controller's CoM_foot estimate [mm] (x, y), every frame
-    com_foot_true: list = field(default_factory=list)  # the simulator's [mm], every frame
-    setpoint: list = field(default_factory=list)  # the balancer's interpolated setpoint [mm] or (nan, nan)
-    balance_out: list = field(default_factory=list)  # the balancer's output [deg] per axis (after smoothing)
-    hip_comp: list = field(default_factory=list)  # compensation added to LHipPitch's target [deg]
-    crossing: list = field(default_factory=list)  # "motion/keyframe: reason" where the torso was outside the bounds
-
-
-def keyframe_ends(trace: Trace, t_end: float) -> list[tuple[int, str, bool, str]]:
-    """(frame index, motion, mirrored, keyframe) at the last frame of every keyframe played while
-    getting up, up to time t_end: where the next frame is another keyframe, motion or state."""
-    def key(i):
-        return (trace.motion[i], trace.keyframe_name[i]) if trace.state[i] == "getting_up" else None
-    out = []
-    for i in range(len(trace.t)):
-        if trace.t[i] > t_end + 1e-6:
-            break
-        k = key(i)
-        if k is not None and k[0] is not None and k[1] is not None and (i + 1 == len(trace.t) or key(i + 1) != k):
-            out.append((i, k[0].replace(" (mirrored)", ""), k[0].endswith("(mirrored)"), k[1]))
-    return out
 
 
 def _failure_class(gt, status) -> str:
@@ -161,7 +127,6 @@ def _record(trace: Trace, sim, frame, gt, status, engine) -> None:
     trace.com_foot.append(tuple(float(v) for v in measured_com_foot(body, frame.q, frame.torso_pitch, frame.torso_roll)))
     trace.com_foot_true.append(tuple(float(v) for v in sim.true_com_foot()))
     trace.setpoint.append(tuple(float(v) for v in engine.balancer.setpoint))
-    trace.balance_out.append(tuple(float(v) for v in engine.balancer.out))
+    trace.balance_out.append(status.balance_out)
     trace.crossing.append(engine.crossing if status.state == "getting_up" else None)
-    p = engine.player
-    trace.hip_comp.append(math.degrees(float(p.comp[INDEX["LHipPitch"]])) if p is not None else 0.0)
+    trace.hip_comp.append(status.hip_comp)

@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from getup_core import falls
+from getup_core.judging import upright_on_feet
 from getup_core.messages import FRAME_SECONDS, JointRequest
 
 from .bus import session as zs
@@ -110,7 +110,6 @@ class SimulatorService:
         self.robots = {name: _Robot(check_robot(name), spec) for name, spec in robots.items()}
         self._limits = None
         self._decl = []
-        self.started_ns = time.monotonic_ns()
         self.tick_late = 0
         self.ticks = 0
 
@@ -130,14 +129,10 @@ class SimulatorService:
         self._decl.append(s.declare_queryable(self.keys.stats("sim"), self._on_stats))
 
     def _on_request(self, r: _Robot):
-        key = self.keys.joint_request(r.name)
-
         def cb(sample) -> None:
             now = time.monotonic_ns()
-            try:
-                req = wire.decode("joint_request", sample.payload.to_bytes())
-            except wire.WireError as e:
-                self.drops.drop(key, e)
+            req = self.drops.decode("joint_request", sample)
+            if req is None:
                 return
             req.angles = self._limits.clip(req.angles)  # a request never leaves the joint limits
             if req.frame < 0 and (self.mode == "lockstep" or (r.request is not None and r.request.frame == r.frame_no)):
@@ -254,7 +249,7 @@ class SimulatorService:
         if self.falls.kind != "random":
             return
         gt = r.last_truth
-        up = falls.upright_on_feet(float(gt.torso_position[2]), gt.torso_pitch, gt.torso_roll, gt.contact_links)
+        up = upright_on_feet(gt)
         r.upright_s = r.upright_s + FRAME_SECONDS if up else 0.0
         if r.push_after_s is None:
             r.push_after_s = float(self.rng.uniform(self.falls.min_s, self.falls.max_s))
@@ -356,20 +351,18 @@ def _pct(xs) -> dict:
             "max": round(float(a.max()), 3)}
 
 
-CMDS = ("reset", "stand", "push")
-SPEC_FIELDS = ("scenario", "seed", "profile", "slope_deg", "slope_dir", "friction", "sensor_noise")
 
 
 def _check_cmd(d: dict) -> dict:
     """A sim command: {"cmd": reset [spec] | stand | push [side, impulse]}; raises ValueError."""
     c = d.get("cmd")
-    if c not in CMDS:
-        raise ValueError(f"sim command: 'cmd' {c!r} is not one of {', '.join(CMDS)}")
+    if c not in wire.SIM_CMDS:
+        raise ValueError(f"sim command: 'cmd' {c!r} is not one of {', '.join(wire.SIM_CMDS)}")
     out = {"cmd": c}
     if c == "reset" and d.get("spec") is not None:
         spec = d["spec"]
-        if not isinstance(spec, dict) or set(spec) - set(SPEC_FIELDS):
-            raise ValueError(f"sim command: 'spec' must be a mapping of {', '.join(SPEC_FIELDS)}")
+        if not isinstance(spec, dict) or set(spec) - set(wire.SIM_SPEC_FIELDS):
+            raise ValueError(f"sim command: 'spec' must be a mapping of {', '.join(wire.SIM_SPEC_FIELDS)}")
         TrialSpec(**spec).validate()
         out["spec"] = spec
     if c == "push":

@@ -18,14 +18,14 @@ import argparse
 import dataclasses
 import json
 import logging
-import signal
 import sys
 import threading
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
-from getup_core import falls, rules as R
+from getup_core import falls, judging as J, rules as R
 from getup_core.messages import SupervisorEvent
 
 from .bus import session as zs
@@ -33,7 +33,11 @@ from .bus import wire
 from .bus.keys import Keys
 
 log = logging.getLogger("nao.supervisor")
-REST_RATE = 0.35  # [rad/s] as the judge (getup_core/judging.py)
+JUDGE = J.JudgeConfig()  # the supervisor sees falls, rest and stands exactly as the campaigns' judge
+
+
+def _rest_detector() -> falls.RestDetector:
+    return falls.RestDetector(JUDGE.rest_rate, JUDGE.rest_frames, JUDGE.rest_tilt_deg)
 
 
 @dataclass
@@ -44,7 +48,7 @@ class _Robot:
     now: float = 0.0
     state: str = "starting"
     attempt: int = 0
-    rest: falls.RestDetector = field(default_factory=lambda: falls.RestDetector(REST_RATE, 10, 45.0))
+    rest: falls.RestDetector = field(default_factory=_rest_detector)
     imu_fallen: bool = False
     truth_fallen_at: float | None = None  # the truth's last fall, until paired with the IMU's
     imu_fallen_at: float | None = None
@@ -102,10 +106,8 @@ class SupervisorService:
 
     # ------------------------------------------------------------------ inputs
     def _on_status(self, sample) -> None:
-        try:
-            st = wire.decode("getup_status", sample.payload.to_bytes())
-        except wire.WireError as e:
-            self.drops.drop(sample.key_expr, e)
+        st = self.drops.decode("getup_status", sample)
+        if st is None:
             return
         with self.lock:
             r = self._robot(sample.key_expr)
@@ -113,16 +115,14 @@ class SupervisorService:
                 r.state, r.attempt = st.state, st.attempt
 
     def _on_sensors(self, sample) -> None:
-        try:
-            frame = wire.decode("sensor_frame", sample.payload.to_bytes())
-        except wire.WireError as e:
-            self.drops.drop(sample.key_expr, e)
+        frame = self.drops.decode("sensor_frame", sample)
+        if frame is None:
             return
         with self.lock:
             r = self._robot(sample.key_expr)
             if r is None:
                 return
-            fallen = falls.tilted(frame.torso_pitch, frame.torso_roll)
+            fallen = falls.tilted(frame.torso_pitch, frame.torso_roll, JUDGE.fall_tilt_deg)
             if fallen and not r.imu_fallen:
                 t = frame.time + r.offset
                 r.imu_fallen_at = t
@@ -131,10 +131,8 @@ class SupervisorService:
             r.imu_fallen = fallen
 
     def _on_truth(self, sample) -> None:
-        try:
-            gt = wire.decode("ground_truth", sample.payload.to_bytes())
-        except wire.WireError as e:
-            self.drops.drop(sample.key_expr, e)
+        gt = self.drops.decode("ground_truth", sample)
+        if gt is None:
             return
         with self.lock:
             r = self._robot(sample.key_expr)
@@ -151,8 +149,8 @@ class SupervisorService:
             r.now = t
             w = float(np.linalg.norm(gt.torso_angular_velocity))
             at_rest = r.rest.update(t, w, gt.torso_pitch, gt.torso_roll)
-            fallen = falls.fallen(gt.torso_pitch, gt.torso_roll, gt.contact_links)
-            upright = falls.upright_on_feet(float(gt.torso_position[2]), gt.torso_pitch, gt.torso_roll, gt.contact_links)
+            fallen = J.fallen(gt, JUDGE)
+            upright = J.upright_on_feet(gt, JUDGE)
             if not fallen:
                 r.rest.reset()
             obs = R.Observation(time=t, fallen=fallen, at_rest=at_rest, upright=upright,
@@ -243,19 +241,7 @@ def main(argv=None) -> int:
         print(f"supervisor: {e}", file=sys.stderr)
         return 2
     svc = SupervisorService(session, rules, Keys(args.prefix))
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: svc.stop.set())
-    svc.start()
-    try:
-        while not svc.stop.wait(0.2):
-            pass
-    finally:
-        svc.close()
-        if args.summary:
-            with open(args.summary, "w") as f:
-                json.dump(svc.summary(), f, indent=1)
-        session.close()
-    return 0
+    return zs.serve(svc, session, on_exit=lambda: args.summary and Path(args.summary).write_text(json.dumps(svc.summary(), indent=1)))
 
 
 if __name__ == "__main__":

@@ -50,7 +50,6 @@ class Service:
     log: Path | None
     proc: subprocess.Popen | None = None
     restarts: int = 0
-    exited: int | None = None
     _fh: object = None
 
     def start(self) -> None:
@@ -123,8 +122,6 @@ class System:
                 s.restarts += 1
                 s.start()
                 restarted.append(s.name)
-            elif s.exited is None:
-                s.exited = rc
         return restarted
 
     def stop(self) -> None:

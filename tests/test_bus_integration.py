@@ -42,14 +42,18 @@ def wait_count(ev, kind, n, timeout) -> bool:
     return False
 
 
+def one_robot(scenario: str, seed: int) -> list:
+    """Simulator with one robot, its controller, and the supervisor under the current rules."""
+    return [("sim", SIM, ["--robots", "1", "--scenario", scenario, "--seed", str(seed)]),
+            ("ctl-r1", CTL, ["--robot", "r1"]), ("supervisor", SUP, ["--rules", "spl2024"])]
+
+
 def events(session, robot="r1"):
     return Collector(session, K.events(robot), "supervisor_event")
 
 
 def test_a_robot_falls_and_stands_via_the_bus(tmp_path):
-    services = [("sim", SIM, ["--robots", "1", "--scenario", "fall-front", "--seed", "3"]),
-                ("ctl-r1", CTL, ["--robot", "r1"]), ("supervisor", SUP, ["--rules", "spl2024"])]
-    with system(tmp_path, services) as (s, session):
+    with system(tmp_path, one_robot("fall-front", 3)) as (s, session):
         ev = events(session)
         start_all(s)
         assert ev.wait_for(lambda m: m.kind == "fall", 30), "the push at 0.3 s topples the standing robot"
@@ -149,9 +153,7 @@ def test_rules_over_the_bus_start_penalty_attempt_penalty_and_return(tmp_path):
 
 
 def test_killed_controller_seen_within_100_ms_and_a_new_one_takes_over(tmp_path):
-    services = [("sim", SIM, ["--robots", "1", "--scenario", "back", "--seed", "2"]),
-                ("ctl-r1", CTL, ["--robot", "r1"]), ("supervisor", SUP, ["--rules", "spl2024"])]
-    with system(tmp_path, services) as (s, session):
+    with system(tmp_path, one_robot("back", 2)) as (s, session):
         ev = events(session)
         start_all(s)
         assert ev.wait_for(lambda m: m.kind == "attempt", 30), "the controller started a get-up"
@@ -178,9 +180,7 @@ def _garbage(kind: str) -> list[bytes]:
 
 
 def test_malformed_messages_on_every_topic_are_dropped_and_counted(tmp_path):
-    services = [("sim", SIM, ["--robots", "1", "--scenario", "back", "--seed", "5"]),
-                ("ctl-r1", CTL, ["--robot", "r1"]), ("supervisor", SUP, ["--rules", "spl2024"]),
-                ("monitor", MON, ["--every", "30"])]
+    services = one_robot("back", 5) + [("monitor", MON, ["--every", "30"])]
     topics = {K.sensors("r1"): "sensor_frame", K.joint_request("r1"): "joint_request",
               K.status("r1"): "getup_status", K.truth("r1"): "ground_truth",
               K.events("r1"): "supervisor_event", K.referee(): "referee_state", K.sim_cmd("r1"): "sim_cmd"}

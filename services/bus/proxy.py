@@ -19,8 +19,6 @@ from .keys import Keys
 
 
 class BusRobot:
-    SPEC_FIELDS = ("scenario", "seed", "profile", "slope_deg", "slope_dir", "friction", "sensor_noise")
-
     def __init__(self, session, robot: str, keys: Keys = Keys(), timeout: float = 10.0) -> None:
         self.session = session
         self.robot = robot
@@ -61,7 +59,7 @@ class BusRobot:
         return f
 
     def reset(self, spec) -> SensorFrame:
-        d = {k: v for k, v in dataclasses.asdict(spec).items() if k in self.SPEC_FIELDS}
+        d = {k: v for k, v in dataclasses.asdict(spec).items() if k in wire.SIM_SPEC_FIELDS}
         with self.cv:
             self.frames.clear()
             self.truths.clear()

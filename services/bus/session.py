@@ -94,6 +94,31 @@ def from_args(args):
                                password=args.password))
 
 
+def serve(svc, session, every: float = 0.2, tick=None, duration: float | None = None, on_exit=None) -> int:
+    """A service's main loop: SIGINT and SIGTERM stop it; `svc.start()`, then `tick()` every
+    `every` seconds until stopped (or `duration` passed), then `svc.close()`, `on_exit()` (write
+    the counters) and the session's close, which must come last or the interpreter can hang."""
+    import signal
+    import time
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: svc.stop.set())
+    svc.start()
+    t0 = time.monotonic()
+    try:
+        while not svc.stop.wait(every):
+            if tick is not None:
+                tick()
+            if duration is not None and time.monotonic() - t0 >= duration:
+                break
+    finally:
+        svc.close()
+        if on_exit is not None:
+            on_exit()
+        session.close()
+    return 0
+
+
 def direct(fn):
     """Run a subscriber's callback on Zenoh's receiving thread instead of a Python relay thread
     (one thread hop less per message; for the 100 Hz loop's hot callbacks, which only decode, step

@@ -21,6 +21,10 @@ import msgpack
 from getup_core.messages import MESSAGES, SCHEMA_VERSION
 
 MAX_PAYLOAD = 64 * 1024  # [bytes] a sensor frame is about 1.5 KB
+# the simulator's commands (`nao/<robot>/sim/cmd`, `sim/reset`), checked by the simulator service:
+# {"cmd": "reset", "spec": {SIM_SPEC_FIELDS...}} | {"cmd": "stand"} | {"cmd": "push", "side": front|back, "impulse": N s}
+SIM_CMDS = ("reset", "stand", "push")
+SIM_SPEC_FIELDS = ("scenario", "seed", "profile", "slope_deg", "slope_dir", "friction", "sensor_noise")
 _ATT = struct.Struct("<QQ")
 log = logging.getLogger("nao.wire")
 
@@ -90,6 +94,14 @@ class Drops:
         self.last_error = f"{key}: {error}"
         if self.by_key[str(key)] <= self.log_first:
             log.error("%s: dropped a message on %s: %s", self.role, key, error)
+
+    def decode(self, kind: str, sample):
+        """The checked message of a Zenoh sample, or None after dropping and counting it."""
+        try:
+            return decode(kind, sample.payload.to_bytes())
+        except WireError as e:
+            self.drop(sample.key_expr, e)
+            return None
 
     @property
     def total(self) -> int:
