@@ -64,6 +64,20 @@ def test_a_joint_that_moves_is_not_stuck_and_one_that_does_not_is():
     assert classify(stuck, "aborted") == "stuck_joint"
 
 
+def test_an_arm_held_in_a_front_get_up_is_not_forward_and_elsewhere_stuck():
+    i = INDEX["LElbowRoll"]
+    recs = {}
+    for motion in ("front_fast", "back"):
+        recs[motion] = []
+        for k in range(60):
+            req = np.zeros(N_MOTORS)
+            req[i] = -math.radians(k)  # the elbow asked to bend 60 deg in 0.6 s; it stays straight
+            recs[motion].append(_rec(q=np.zeros(N_MOTORS), request=req, pitch=90, height=0.1, motion=motion,
+                                     keyframe="ErrorPhase_2"))
+    assert classify(recs["front_fast"], "aborted") == "arm_not_forward"
+    assert classify(recs["back"], "aborted") == "stuck_joint"
+
+
 def test_backward_forward_and_side_endings():
     rose_and_fell_back = [_rec(pitch=p, height=0.15) for p in np.linspace(-90, -40, 30)] + [_rec(pitch=-60, height=0.1)]
     assert classify(rose_and_fell_back, "aborted") == "tipped_back"

@@ -4,7 +4,7 @@ pitch drift from the finest step's, frame by frame (issue 9 item 7, docs/calibra
     .venv/bin/python tools/compare_physics_steps.py --scenario back --seed 9000 --profile lab
 
 The controller is the methods-off engine (the calibration's), the same seed and the same requests
-logic at every step; only the simulator's step changes. Printed every 0.1 s up to --until: per step,
+logic at every step; only the simulator's step changes. Printed every 0.1 s from the get-up's start up to --until: per step,
 the largest |joint angle - finest step's| over all 25 joints [deg] and the torso pitch
 [deg], and at the end each step's attempt outcomes.
 """
@@ -29,17 +29,26 @@ ABLATED = ("balancer", "compensation", "conditions")
 
 
 def trajectory(spec: TrialSpec, until: float) -> tuple[list[float], list[np.ndarray], list[float]]:
-    """(times, measured joint angles [deg], torso pitch [deg]) every frame up to `until` s."""
+    """(times since the get-up started, measured joint angles [deg], torso pitch [deg]) every frame
+    from the first frame getting up until `until` s after it. Aligned on the start because the rest
+    detector that starts the get-up fires a few frames earlier or later at another step (the fall
+    settles differently); compared by wall time, that shift alone looks like a 10 deg difference
+    in every moving joint."""
     engine = load_engine(ABLATED, None, True)
     times, qs, pitch = [], [], []
+    start: list[float] = []
 
     def observe(k, frame, req, status, gt) -> bool:
-        times.append(gt.time)
-        qs.append(np.degrees(np.asarray(frame.q)))
-        pitch.append(math.degrees(gt.torso_pitch))
-        return gt.time >= until
+        if not start and status.state == "getting_up":
+            start.append(gt.time)
+        if start:
+            times.append(gt.time - start[0])
+            qs.append(np.degrees(np.asarray(frame.q)))
+            pitch.append(math.degrees(gt.torso_pitch))
+        return bool(start) and gt.time - start[0] >= until
 
-    trial_loop(SimRobot(), spec, engine.step, int(until / 0.01) + 2, observe)
+    trial_loop(SimRobot(), spec, engine.step, int((until + 5.0) / 0.01), observe)
+    print(f"{spec.physics_step * 1000:g} ms: the get-up starts at {start[0] if start else float('nan'):.2f} s")
     return times, qs, pitch
 
 
@@ -49,17 +58,17 @@ def main(argv=None) -> int:
     ap.add_argument("--seed", type=int, default=9000)
     ap.add_argument("--profile", default="lab")
     ap.add_argument("--steps", default="0.005,0.0025,0.002,0.001", help="physics steps [s], the finest is the reference")
-    ap.add_argument("--until", type=float, default=2.5, help="simulated seconds compared")
+    ap.add_argument("--until", type=float, default=2.5, help="seconds after the get-up started compared")
     a = ap.parse_args(argv)
     steps = sorted((float(s) for s in a.steps.split(",")), reverse=True)
     runs = {s: trajectory(TrialSpec(scenario=a.scenario, seed=a.seed, profile=a.profile, physics_step=s), a.until)
             for s in steps}
     ref = runs[steps[-1]]
     n = min(len(r[0]) for r in runs.values())
-    print("t [s]  " + "  ".join(f"{s * 1000:g} ms: max|dq| pitch" for s in steps))
+    print("t since start [s]  " + "  ".join(f"{s * 1000:g} ms: max|dq| pitch" for s in steps))
     for i in range(0, n, 10):
         cells = [f"{np.max(np.abs(runs[s][1][i] - ref[1][i])):14.1f} {runs[s][2][i]:6.1f}" for s in steps]
-        print(f"{ref[0][i]:5.2f}  " + "  ".join(cells))
+        print(f"{ref[0][i]:17.2f}  " + "  ".join(cells))
     for s in steps:
         r = run_trial(TrialSpec(scenario=a.scenario, seed=a.seed, profile=a.profile, physics_step=s), ABLATED)
         print(f"{s * 1000:g} ms:", ", ".join(o["outcome"] for o in r["attempt_outcomes"]), r.get("failure_class") or "")

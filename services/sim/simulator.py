@@ -66,6 +66,19 @@ KINEMATIC_JOINTS = ("LHand", "RHand")
 LINK_FRICTION = 0.7
 
 
+# Contact compliance. Every robot link touches the world (and itself) through a spring-damper per
+# contact point instead of Bullet's rigid contact with its per-step error correction (ERP): the
+# rigid contact's outcome depended on the physics step (docs/calibration.md "Numerics": the
+# methods-off back stood 29/40 at 5 ms and 40/40 at 2 ms); with the spring the 5, 2 and 1 ms steps
+# and 50 solver iterations agree (38, 38, 37 and 36 of 40) at no cost in speed. 1e5 N/m per point
+# (a foot rests on about 4: 4e5 N/m, a standing NAO sinks 0.07 mm) is the order of FIFA-grade turf
+# under its test foot (4-11 mm under a 1.5-2 kN impact on a 70 mm disc: 1.4e5-5e5 N/m); SPL turf
+# under a NAO's far smaller loads is an assumption (docs/physics.md, with the sensitivity).
+# The damping is about critical for a 1 kg link on one point (2 sqrt(k m) = 630 N s/m).
+CONTACT_STIFFNESS = 1.0e5  # [N/m] per contact point
+CONTACT_DAMPING = 600.0  # [N s/m] per contact point
+
+
 def ground_friction(mu: float) -> float:
     """The ground's Bullet coefficient for a floor-to-link mu."""
     return mu / LINK_FRICTION
@@ -239,7 +252,8 @@ class Simulator:
         c.setJointMotorControlArray(self.robot, all_ids, pb.VELOCITY_CONTROL, forces=[0.0] * n)
         for j in range(-1, n):
             c.changeDynamics(self.robot, j, lateralFriction=LINK_FRICTION, linearDamping=0.0,
-                             angularDamping=0.0, jointDamping=0.0, restitution=0.0)
+                             angularDamping=0.0, jointDamping=0.0, restitution=0.0,
+                             contactStiffness=CONTACT_STIFFNESS, contactDamping=CONTACT_DAMPING)
         for a, b, _why in urdf_gen.SELF_COLLISION_EXCLUDE:
             c.setCollisionFilterPair(self.robot, self.robot, self.link_index[a], self.link_index[b], 0)
         # One motor drives both HipYawPitch joints: a gear constraint with ratio -1 keeps them equal.
