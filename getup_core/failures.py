@@ -13,9 +13,9 @@ The rules, tried in this order (the first that holds names the attempt):
 |---|---|
 | residual_momentum | the attempt reached the stand and fell within the watch after it |
 | side_not_resolved | the attempt ended with the robot on its side (ground-truth roll beyond 50 deg) |
-| stuck_joint | a joint (not HipYawPitch) did not move (< 2 deg) over 0.3 s while its request moved over 15 deg and left it more than 15 deg behind, at stiffness >= 0.5 (only arm joints, in FrontFast/Front: arm_not_forward) |
+| stuck_joint | a joint (not HipYawPitch; no arm joint while FrontFast/Front runs) did not move (< 2 deg) over 0.3 s while its request moved over 15 deg and left it more than 15 deg behind, at stiffness >= 0.5 |
 | arm_caught | Back: a shoulder pitch more than 40 deg from its request for 0.2 s before the sit-up (the thesis: the outstretched arm caught at the torso) |
-| arm_not_forward | FrontFast/Front: only arm joints stuck by the rule above (the arm held under the prone body: its elbow cannot bend while the arms should come forward), or a shoulder pitch more than 30 deg from its request for 0.1 s while the arms push at full stiffness (ArmPushing; the arm not forward, folded) |
+| arm_not_forward | FrontFast/Front: a shoulder pitch more than 30 deg from its request for 0.1 s while the arms push at full stiffness (ArmPushing; the arm not forward, folded) |
 | tipped_back | the torso rose (20 deg or more above its lowest pitch) and the attempt ended with it behind, below -35 deg pitch: it tipped back out of the squat, or did not tip forward out of the sit-up (soft or hot knees, backward momentum) |
 | hip_lag | the attempt ended forwards (torso above 45 deg pitch) while HipYawPitch lagged 10 deg or more, or a hip pitch 20 deg or more (the leg joints do not follow under the body's weight) |
 | other | none of the above (e.g. a front get-up that never rose onto its legs without a lagging hip) |
@@ -46,7 +46,11 @@ _SHOULDERS = (INDEX["LShoulderPitch"], INDEX["RShoulderPitch"])
 _HYP = INDEX["LHipYawPitch"]
 _HIP_PITCHES = (INDEX["LHipPitch"], INDEX["RHipPitch"])
 _STUCK_CANDIDATES = tuple(i for i in range(N_MOTORS) if i != _HYP and i not in (INDEX["LHand"], INDEX["RHand"]))
+# In a front get-up the arm the robot lies on does not follow while the arms come forward
+# (ErrorPhase_2: the elbow held under the prone body) in every attempt, the standing ones too
+# (12 of 12 lab first attempts, with and without the methods): it names no failure there.
 _ARM_JOINTS = frozenset(INDEX[s + j] for s in "LR" for j in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw"))
+_ARM_COLUMNS = np.array([i in _ARM_JOINTS for i in _STUCK_CANDIDATES])
 
 
 @dataclass(frozen=True)
@@ -74,11 +78,10 @@ def lags(records: list[Record]) -> np.ndarray:
     return out
 
 
-def _stuck(records: list[Record]) -> tuple[frozenset, int] | None:
-    """The joints of the first window in which some joint did not move although its request did
-    (the table's rule), with the window's last frame; None if there is none."""
+def _stuck(records: list[Record]) -> bool:
+    """The table's stuck_joint rule, over windows of STUCK_WINDOW frames every 5 frames."""
     if len(records) <= STUCK_WINDOW:
-        return None
+        return False
     q = np.array([r.q for r in records])[:, _STUCK_CANDIDATES]
     req = np.array([r.request for r in records])[:, _STUCK_CANDIDATES]
     stiff = np.array([r.stiffness for r in records])[:, _STUCK_CANDIDATES]
@@ -88,9 +91,11 @@ def _stuck(records: list[Record]) -> tuple[frozenset, int] | None:
         asked = np.ptp(req[sl], axis=0)
         behind = np.abs(req[k + STUCK_WINDOW - 1] - q[k + STUCK_WINDOW - 1])
         hit = (asked > STUCK_REQUEST) & (moved < STUCK_MOVED) & (behind > STUCK_BEHIND) & (stiff[sl].min(axis=0) >= 0.5)
+        if _motion_is(records[k + STUCK_WINDOW - 1], "front_fast", "front"):
+            hit &= ~_ARM_COLUMNS
         if np.any(hit):
-            return frozenset(_STUCK_CANDIDATES[i] for i in np.flatnonzero(hit)), k + STUCK_WINDOW - 1
-    return None
+            return True
+    return False
 
 
 def _motion_is(r: Record, *names: str) -> bool:
@@ -123,14 +128,7 @@ def classify(records: list[Record], outcome: str) -> str:
     last = records[-1]
     if abs(last.roll) > SIDE_ROLL:
         return "side_not_resolved"
-    stuck = _stuck(records)
-    if stuck is not None:
-        joints, k = stuck
-        # An arm that does not follow while a front get-up brings the arms forward is the thesis's
-        # "arm not forward" (held under the body), whatever holds it; elsewhere a joint that does not
-        # move is stuck.
-        if joints <= _ARM_JOINTS and _motion_is(records[k], "front_fast", "front"):
-            return "arm_not_forward"
+    if _stuck(records):
         return "stuck_joint"
     lag = lags(records)
     if _arm_error(records, lag, lambda r: _motion_is(r, "back", "arm_stretched_back")

@@ -64,7 +64,7 @@ def test_a_joint_that_moves_is_not_stuck_and_one_that_does_not_is():
     assert classify(stuck, "aborted") == "stuck_joint"
 
 
-def test_an_arm_held_in_a_front_get_up_is_not_forward_and_elsewhere_stuck():
+def test_an_arm_held_while_a_front_get_up_brings_the_arms_forward_is_no_stuck_joint():
     i = INDEX["LElbowRoll"]
     recs = {}
     for motion in ("front_fast", "back"):
@@ -74,7 +74,7 @@ def test_an_arm_held_in_a_front_get_up_is_not_forward_and_elsewhere_stuck():
             req[i] = -math.radians(k)  # the elbow asked to bend 60 deg in 0.6 s; it stays straight
             recs[motion].append(_rec(q=np.zeros(N_MOTORS), request=req, pitch=90, height=0.1, motion=motion,
                                      keyframe="ErrorPhase_2"))
-    assert classify(recs["front_fast"], "aborted") == "arm_not_forward"
+    assert classify(recs["front_fast"], "aborted") == "other"  # held in every front attempt, standing ones too
     assert classify(recs["back"], "aborted") == "stuck_joint"
 
 
