@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .compensation import DELAY_FRAMES
-from .joints import INDEX, N_MOTORS
+from .joints import INDEX, MOTORS, N_MOTORS
 
 CLASSES = ("residual_momentum", "side_not_resolved", "stuck_joint", "arm_caught", "arm_not_forward",
            "tipped_back", "hip_lag", "other")
@@ -46,11 +46,12 @@ _SHOULDERS = (INDEX["LShoulderPitch"], INDEX["RShoulderPitch"])
 _HYP = INDEX["LHipYawPitch"]
 _HIP_PITCHES = (INDEX["LHipPitch"], INDEX["RHipPitch"])
 _STUCK_CANDIDATES = tuple(i for i in range(N_MOTORS) if i != _HYP and i not in (INDEX["LHand"], INDEX["RHand"]))
-# In a front get-up the arm the robot lies on does not follow while the arms come forward
-# (ErrorPhase_2: the elbow held under the prone body) in every attempt, the standing ones too
-# (12 of 12 lab first attempts, with and without the methods): it names no failure there.
-_ARM_JOINTS = frozenset(INDEX[s + j] for s in "LR" for j in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw"))
-_ARM_COLUMNS = np.array([i in _ARM_JOINTS for i in _STUCK_CANDIDATES])
+_FRONT_MOTIONS = ("front_fast", "front")
+# In a front get-up the arm the robot lies on does not follow while the arms come forward (the
+# elbow held under the prone body), in the attempts that stand too (docs/methods.md): the stuck
+# rule skips these columns there.
+_ARM_COLUMNS = np.array([MOTORS[i][1:] in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll", "WristYaw")
+                         for i in _STUCK_CANDIDATES])
 
 
 @dataclass(frozen=True)
@@ -91,7 +92,7 @@ def _stuck(records: list[Record]) -> bool:
         asked = np.ptp(req[sl], axis=0)
         behind = np.abs(req[k + STUCK_WINDOW - 1] - q[k + STUCK_WINDOW - 1])
         hit = (asked > STUCK_REQUEST) & (moved < STUCK_MOVED) & (behind > STUCK_BEHIND) & (stiff[sl].min(axis=0) >= 0.5)
-        if _motion_is(records[k + STUCK_WINDOW - 1], "front_fast", "front"):
+        if _motion_is(records[k + STUCK_WINDOW - 1], *_FRONT_MOTIONS):
             hit &= ~_ARM_COLUMNS
         if np.any(hit):
             return True
@@ -134,7 +135,7 @@ def classify(records: list[Record], outcome: str) -> str:
     if _arm_error(records, lag, lambda r: _motion_is(r, "back", "arm_stretched_back")
                   and not (r.keyframe or "").startswith(("BackSitUp", "Splitt")), ARM_CAUGHT_ERROR, ARM_CAUGHT_FRAMES):
         return "arm_caught"
-    if _arm_error(records, lag, lambda r: _motion_is(r, "front_fast", "front") and (r.keyframe or "").startswith("ArmPushing")
+    if _arm_error(records, lag, lambda r: _motion_is(r, *_FRONT_MOTIONS) and (r.keyframe or "").startswith("ArmPushing")
                   and np.min(r.stiffness[list(_SHOULDERS)]) >= 0.99, ARM_FORWARD_ERROR, ARM_FORWARD_FRAMES):
         return "arm_not_forward"
     if _backward(records):

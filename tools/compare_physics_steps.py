@@ -23,9 +23,8 @@ from services.engine_setup import load_engine  # noqa: E402
 from services.loop import trial_loop  # noqa: E402
 from services.robot import SimRobot  # noqa: E402
 from services.runner import run_trial  # noqa: E402
+from services.report import ABLATED  # noqa: E402
 from services.sim.factory import TrialSpec  # noqa: E402
-
-ABLATED = ("balancer", "compensation", "conditions")
 
 
 def trajectory(spec: TrialSpec, until: float) -> tuple[list[float], list[np.ndarray], list[float]]:

@@ -67,14 +67,10 @@ LINK_FRICTION = 0.7
 
 
 # Contact compliance. Every robot link touches the world (and itself) through a spring-damper per
-# contact point instead of Bullet's rigid contact with its per-step error correction (ERP): the
-# rigid contact's outcome depended on the physics step (docs/calibration.md "Numerics": the
-# methods-off back stood 29/40 at 5 ms and 40/40 at 2 ms); with the spring the 5, 2 and 1 ms steps
-# and 50 solver iterations agree (38, 38, 37 and 36 of 40) at no cost in speed. 1e5 N/m per point
-# (a foot rests on about 4: 4e5 N/m, a standing NAO sinks 0.07 mm) is the order of FIFA-grade turf
-# under its test foot (4-11 mm under a 1.5-2 kN impact on a 70 mm disc: 1.4e5-5e5 N/m); SPL turf
-# under a NAO's far smaller loads is an assumption (docs/physics.md, with the sensitivity).
-# The damping is about critical for a 1 kg link on one point (2 sqrt(k m) = 630 N s/m).
+# contact point instead of Bullet's rigid contact with its per-step error correction (ERP), whose
+# outcomes depended on the physics step. The stiffness is of the order of turf under a test foot
+# (an assumption for SPL turf); the damping about critical for a 1 kg link on one point. Sources,
+# sensitivity and the step check: docs/robot-model.md "Contact", docs/calibration.md "Numerics".
 CONTACT_STIFFNESS = 1.0e5  # [N/m] per contact point
 CONTACT_DAMPING = 600.0  # [N s/m] per contact point
 
