@@ -360,7 +360,7 @@
     <child link="LShoulder"/>
     <origin xyz="0 0.098 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.08567" upper="2.08567" effort="1.7192" velocity="8.26797"/>
+    <limit lower="-2.08567" upper="2.08567" effort="1.4613" velocity="8.26797"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="LShoulderRoll" type="revolute">
@@ -368,7 +368,7 @@
     <child link="LBicep"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-0.314159" upper="1.32645" effort="1.9816" velocity="7.19407"/>
+    <limit lower="-0.314159" upper="1.32645" effort="1.7835" velocity="7.19407"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="LElbowYaw" type="revolute">
@@ -376,7 +376,7 @@
     <child link="LElbow"/>
     <origin xyz="0.105 0.015 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-2.08567" upper="2.08567" effort="1.7192" velocity="8.26797"/>
+    <limit lower="-2.08567" upper="2.08567" effort="1.547" velocity="8.26797"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="LElbowRoll" type="revolute">
@@ -384,7 +384,7 @@
     <child link="LForeArm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.54462" upper="-0.0349066" effort="1.9816" velocity="7.19407"/>
+    <limit lower="-1.54462" upper="-0.0349066" effort="1.6844" velocity="7.19407"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="LWristYaw" type="revolute">
@@ -408,7 +408,7 @@
     <child link="RShoulder"/>
     <origin xyz="0 -0.098 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-2.08567" upper="2.08567" effort="1.7192" velocity="8.26797"/>
+    <limit lower="-2.08567" upper="2.08567" effort="1.4613" velocity="8.26797"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="RShoulderRoll" type="revolute">
@@ -416,7 +416,7 @@
     <child link="RBicep"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="-1.32645" upper="0.314159" effort="1.9816" velocity="7.19407"/>
+    <limit lower="-1.32645" upper="0.314159" effort="1.783" velocity="7.19407"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="RElbowYaw" type="revolute">
@@ -424,7 +424,7 @@
     <child link="RElbow"/>
     <origin xyz="0.105 -0.015 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-2.08567" upper="2.08567" effort="1.7192" velocity="8.26797"/>
+    <limit lower="-2.08567" upper="2.08567" effort="1.547" velocity="8.26797"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="RElbowRoll" type="revolute">
@@ -432,7 +432,7 @@
     <child link="RForeArm"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
-    <limit lower="0.0349066" upper="1.54462" effort="1.9816" velocity="7.19407"/>
+    <limit lower="0.0349066" upper="1.54462" effort="1.6844" velocity="7.19407"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <joint name="RWristYaw" type="revolute">
