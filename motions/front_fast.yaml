@@ -47,7 +47,9 @@ keyframes:
     pitch: [-10.0, 180.0]
     roll: [-90.0, 90.0]
 - name: ArmPushing_3
-  duration: 0.25
+  # 0.35 s (B-Human: 0.25): the arms swing up under the body here; at the arms' identified
+  # torque a faster swing leaves them no torque on the motor's speed line (docs/methods.md)
+  duration: 0.35
   head: [0.0, -30.0]
   left_arm: [-39.64, -3.87, -90.62, -88.07, -87.54, 0.0]
   right_arm: [-39.39, 16.61, 103.36, 80.51, 84.37, 0.0]
