@@ -25,8 +25,9 @@ URDF_PATH = ROOT / "urdf" / "nao_v5.urdf"
 # fraction stands for what the datasheet figure leaves out: the gearbox's losses and the battery
 # below the motor's rated voltage. The DC-motor torque/speed line in the actuator model then takes
 # this torque down to zero at the derived no-load speed, so a joint is only this strong at rest.
-# The head keeps 0.8; the arm and leg fractions are identified against the thesis's real robots
-# (docs/calibration.md), within the physical range in docs/robot-model.md.
+# The head keeps 0.8; the arm and HipYawPitch fractions are identified against the thesis's real
+# robots, the other leg joints' 0.8 was checked there and not moved (docs/calibration.md), all
+# within the physical range in docs/robot-model.md.
 EFFORT_FRACTION_OF_STALL = {"head": 0.8, "arm": 0.68, "leg": 0.8, "HipYawPitch": 0.7}
 
 # The position servo's saturation error per joint class [deg]: the error at which the PD law's

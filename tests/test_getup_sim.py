@@ -22,8 +22,9 @@ def test_ablated_run_still_reports_honestly():
 
 
 def test_a_lab_robot_stands_with_the_methods_and_fails_without_them():
-    """Seed 9094 of `lab` (a HipYawPitch at 86 % on the project room's turf): the first attempt stands with the
-    balancer, compensation and conditions, and fails without them (judged by ground truth)."""
+    """Seed 9094 of `lab` (a HipYawPitch at 86 % on the project room's turf): the first attempt
+    stands with the balancer, compensation and conditions, and fails without them (judged by
+    ground truth)."""
     spec = TrialSpec(scenario="front", seed=9094, profile="lab")
     on = run_trial(spec, max_seconds=9.0)
     off = run_trial(spec, ablate=("balancer", "compensation", "conditions"), max_seconds=9.0)
