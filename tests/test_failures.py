@@ -94,3 +94,15 @@ def test_backward_forward_and_side_endings():
     assert classify(forward, "aborted") == "hip_lag"
     assert classify([_rec(roll=85, height=0.1)] * 10, "aborted") == "side_not_resolved"
     assert classify([_rec()] * 10, "fell_after_standing") == "residual_momentum"
+
+
+def test_a_wrist_held_by_the_hand_on_the_ground_is_no_stuck_joint():
+    """Back's ArmPushing presses the hand on the ground: the wrist yaw does not follow, but the
+    attempt fails for another reason, so the wrist never names it."""
+    i = INDEX["RWristYaw"]
+    recs = []
+    for k in range(60):
+        req = np.zeros(N_MOTORS)
+        req[i] = math.radians(k)
+        recs.append(_rec(q=np.zeros(N_MOTORS), request=req, pitch=-80, height=0.1, keyframe="ArmPushing_13"))
+    assert classify(recs, "aborted") == "other"
