@@ -13,7 +13,7 @@ The rules, tried in this order (the first that holds names the attempt):
 |---|---|
 | residual_momentum | the attempt reached the stand and fell within the watch after it |
 | side_not_resolved | the attempt ended with the robot on its side (ground-truth roll beyond 50 deg) |
-| stuck_joint | a joint (not HipYawPitch, a wrist or a hand; no arm joint while FrontFast/Front runs) did not move (< 2 deg) over 0.3 s while its request moved over 15 deg and left it more than 15 deg behind, at stiffness >= 0.5 |
+| stuck_joint | a leg joint (not HipYawPitch: that is hip_lag) did not move (< 2 deg) over 0.3 s while its request moved over 15 deg and left it more than 15 deg behind, at stiffness >= 0.5 |
 | arm_caught | Back: a shoulder pitch more than 40 deg from its request for 0.2 s before the sit-up (the thesis: the outstretched arm caught at the torso) |
 | arm_not_forward | FrontFast/Front: a shoulder pitch more than 30 deg from its request for 0.1 s while the arms push at full stiffness (ArmPushing; the arm not forward, folded) |
 | tipped_back | the torso rose (20 deg or more above its lowest pitch) and the attempt ended with it behind, below -35 deg pitch: it tipped back out of the squat, or did not tip forward out of the sit-up (soft or hot knees, backward momentum) |
@@ -45,17 +45,14 @@ HYP_LAG, HIP_PITCH_LAG = D(10.0), D(20.0)
 _SHOULDERS = (INDEX["LShoulderPitch"], INDEX["RShoulderPitch"])
 _HYP = INDEX["LHipYawPitch"]
 _HIP_PITCHES = (INDEX["LHipPitch"], INDEX["RHipPitch"])
-# A wrist yaw pressed against the ground by the hand while the arms push (Back's ArmPushing) does
-# not follow its request in attempts that fail for another reason (the trunk falls back later):
-# it carries no load of the get-up, so it never names the attempt, like the hands.
-_NOT_STUCK = ("LHand", "RHand", "LWristYaw", "RWristYaw")
-_STUCK_CANDIDATES = tuple(i for i in range(N_MOTORS) if i != _HYP and MOTORS[i] not in _NOT_STUCK)
 _FRONT_MOTIONS = ("front_fast", "front")
-# In a front get-up the arm the robot lies on does not follow while the arms come forward (the
-# elbow held under the prone body), in the attempts that stand too (docs/methods.md): the stuck
-# rule skips these columns there.
-_ARM_COLUMNS = np.array([MOTORS[i][1:] in ("ShoulderPitch", "ShoulderRoll", "ElbowYaw", "ElbowRoll")
-                         for i in _STUCK_CANDIDATES])
+# The stuck joint is the thesis's stuck or weak leg joint under the body (its weak hip pitch). An
+# arm that does not follow is held by the body, not stuck: the arm the robot lies on while the
+# front get-ups bring the arms forward, the hand pressed on the ground while Back's arms push, the
+# arm trapped under the trunk after a fall back. Those attempts stand or fail for another reason,
+# and the arm's own thesis modes (arm_caught, arm_not_forward) have their rules.
+_STUCK_CANDIDATES = tuple(i for i in range(N_MOTORS) if i != _HYP and MOTORS[i][1:] in
+                          ("HipRoll", "HipPitch", "KneePitch", "AnklePitch", "AnkleRoll"))
 
 
 @dataclass(frozen=True)
@@ -96,8 +93,6 @@ def _stuck(records: list[Record]) -> bool:
         asked = np.ptp(req[sl], axis=0)
         behind = np.abs(req[k + STUCK_WINDOW - 1] - q[k + STUCK_WINDOW - 1])
         hit = (asked > STUCK_REQUEST) & (moved < STUCK_MOVED) & (behind > STUCK_BEHIND) & (stiff[sl].min(axis=0) >= 0.5)
-        if _motion_is(records[k + STUCK_WINDOW - 1], *_FRONT_MOTIONS):
-            hit &= ~_ARM_COLUMNS
         if np.any(hit):
             return True
     return False

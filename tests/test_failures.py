@@ -64,18 +64,18 @@ def test_a_joint_that_moves_is_not_stuck_and_one_that_does_not_is():
     assert classify(stuck, "aborted") == "stuck_joint"
 
 
-def test_an_arm_held_while_a_front_get_up_brings_the_arms_forward_is_no_stuck_joint():
-    i = INDEX["LElbowRoll"]
-    recs = {}
-    for motion in ("front_fast", "back"):
-        recs[motion] = []
-        for k in range(60):
-            req = np.zeros(N_MOTORS)
-            req[i] = -math.radians(k)  # the elbow asked to bend 60 deg in 0.6 s; it stays straight
-            recs[motion].append(_rec(q=np.zeros(N_MOTORS), request=req, pitch=90, height=0.1, motion=motion,
-                                     keyframe="ErrorPhase_2"))
-    assert classify(recs["front_fast"], "aborted") == "other"  # held in every front attempt, standing ones too
-    assert classify(recs["back"], "aborted") == "stuck_joint"
+@pytest.mark.parametrize("joint", ["LElbowRoll", "RShoulderRoll", "RWristYaw"])
+@pytest.mark.parametrize("motion", ["front_fast", "back"])
+def test_an_arm_held_by_the_body_is_no_stuck_joint(joint, motion):
+    """The arm the robot lies on, the hand pressed on the ground, the arm under the trunk: held,
+    not stuck (the attempt fails for another reason, or stands)."""
+    i = INDEX[joint]
+    recs = []
+    for k in range(60):
+        req = np.zeros(N_MOTORS)
+        req[i] = -math.radians(k)  # asked to move 60 deg in 0.6 s; it stays
+        recs.append(_rec(q=np.zeros(N_MOTORS), request=req, pitch=-80, height=0.1, motion=motion, keyframe="Splitt_15"))
+    assert classify(recs, "aborted") == "other"
 
 
 def test_backward_forward_and_side_endings():
@@ -95,14 +95,3 @@ def test_backward_forward_and_side_endings():
     assert classify([_rec(roll=85, height=0.1)] * 10, "aborted") == "side_not_resolved"
     assert classify([_rec()] * 10, "fell_after_standing") == "residual_momentum"
 
-
-def test_a_wrist_held_by_the_hand_on_the_ground_is_no_stuck_joint():
-    """Back's ArmPushing presses the hand on the ground: the wrist yaw does not follow, but the
-    attempt fails for another reason, so the wrist never names it."""
-    i = INDEX["RWristYaw"]
-    recs = []
-    for k in range(60):
-        req = np.zeros(N_MOTORS)
-        req[i] = math.radians(k)
-        recs.append(_rec(q=np.zeros(N_MOTORS), request=req, pitch=-80, height=0.1, keyframe="ArmPushing_13"))
-    assert classify(recs, "aborted") == "other"
