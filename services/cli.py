@@ -167,12 +167,15 @@ def _ablate(args) -> tuple[str, ...]:
     return out
 
 
-def _motions_ok() -> None:
+def _motions_ok(directory: str | None = None) -> None:
     from getup_core.keyframes import MotionError
     from services import motion_loader
 
     try:
-        motion_loader.load_dir()
+        if directory is None:
+            motion_loader.load_dir()
+        else:
+            motion_loader.load_dir(directory)
     except MotionError as e:
         raise UsageError(f"motion set: {e}") from None
 
@@ -218,7 +221,8 @@ def cmd_evaluate(args) -> int:
     from services.evaluate import evaluate
 
     spec, ablate = _campaign(args)
-    out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate)
+    _motions_ok(args.motions)
+    out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate, motions_dir=args.motions)
     summary = {k: v for k, v in out.items() if k != "results"}
     print(json.dumps(summary, indent=2))
     _write_json(args.json, out)
@@ -483,6 +487,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=int, default=50)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
+    p.add_argument("--motions", default=None, metavar="DIR",
+                   help="a variant motion set (a copy of motions/ with a change under study) instead of motions/")
     p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser("table", help="campaigns as a table: all get-up scenarios on one profile, or a preset")

@@ -32,8 +32,8 @@ def wilson(successes: int, n: int, z: float = 1.96) -> list[float]:
 
 
 def _one(args):
-    spec, ablate = args
-    return run_trial(spec, ablate=ablate)
+    spec, ablate, motions_dir = args
+    return run_trial(spec, ablate=ablate, motions_dir=motions_dir)
 
 
 def _pct(xs, ps):
@@ -72,10 +72,12 @@ def summarize(results: list[dict]) -> dict:
     return out
 
 
-def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True) -> dict:
+def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True,
+             motions_dir: str | None = None) -> dict:
+    """motions_dir: run a variant motion set instead of motions/ (recorded in the summary)."""
     from tqdm import tqdm
 
-    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate) for i in range(trials)]
+    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate, motions_dir) for i in range(trials)]
     results = []
     if workers <= 1:
         it = map(_one, jobs)
@@ -86,5 +88,6 @@ def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, 
             for r in tqdm(pool.imap(_one, jobs), total=trials, desc=spec.scenario, disable=not progress):
                 results.append(r)
     results.sort(key=lambda r: r["seed"])
-    return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "ablate": list(ablate),
+    extra = {} if motions_dir is None else {"motions_dir": str(motions_dir)}
+    return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "ablate": list(ablate), **extra,
             **summarize(results), "results": results}

@@ -43,9 +43,13 @@ def _failure_class(gt, status) -> str:
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
               snapshots: str | None = None, max_seconds: float = MAX_SECONDS, first_motion: str | None = None,
-              aborts: bool = True) -> dict:
-    """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py)."""
-    engine = load_engine(ablate, first_motion, aborts)
+              aborts: bool = True, motions_dir: str | None = None) -> dict:
+    """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py).
+    motions_dir: another motion set than motions/ (a variant under study: `evaluate --motions`)."""
+    from . import motion_loader
+
+    engine = load_engine(ablate, first_motion, aborts,
+                         motions=None if motions_dir is None else motion_loader.load_dir(motions_dir))
     robot = SimRobot()
     limits = engine.limits
     sc = S.get(spec.scenario)

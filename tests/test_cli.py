@@ -119,3 +119,26 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
 ])
 def test_services_bad_input_one_line_exit_2(argv, needle):
     assert_one_line_error(argv, needle)
+
+
+def test_evaluate_runs_a_variant_motion_set_and_rejects_a_bad_one(tmp_path):
+    """`evaluate --motions DIR`: a variant is what the campaign plays (a back get-up that aborts
+    at once never stands), and a broken set is refused before any trial."""
+    import shutil
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "motions"
+    variant = tmp_path / "variant"
+    shutil.copytree(root, variant)
+    text = (variant / "back.yaml").read_text()
+    (variant / "back.yaml").write_text(text.replace("pitch: [-180.0, 10.0]", "pitch: [-1.0, 1.0]", 1))
+    out = tmp_path / "e.json"
+    r = subprocess.run(CLI + ["evaluate", "--scenario", "back", "--trials", "1", "--workers", "1", "--randomize", "none",
+                              "--motions", str(variant), "--json", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    assert d["motions_dir"] == str(variant) and d["results"][0]["aborts"]
+    assert d["results"][0]["aborts"][0]["motion"] == "back"
+    (variant / "back.yaml").write_text(text.replace("duration: 0.3", "duration: soon", 1))
+    assert_one_line_error(["evaluate", "--scenario", "back", "--trials", "1", "--motions", str(variant)],
+                          "motion set: back.yaml: motion back: keyframe")
