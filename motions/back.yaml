@@ -210,3 +210,9 @@ keyframes:
   abort:
     pitch: [-40.0, 40.0]
     roll: [-70.0, 70.0]
+  # The thesis's wait at the end of Back: the legs swung forward must have tipped the trunk
+  # forward before FromSplit rises onto the left leg, or it falls back (slopes, weak knees).
+  wait:
+    until: {var: torso_pitch, min: -15.0}
+    max: 0.5
+    cancel: 8

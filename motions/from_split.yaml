@@ -128,6 +128,13 @@ keyframes:
       positive: [60.0, 2.0, 1.0]
       negative: [-20.0, 2.0, 1.0]
       joints: {}
+  # The right leg is pulled under the body while the weight is on the left leg. A hot knee
+  # (derated above 70 C) pulls slowly: wait until it is under (110 deg) before Splitt_4 loads it,
+  # or the robot squats with that foot in front and tips back (the thesis's soft knees).
+  wait:
+    until: {var: joint_angle, joint: RKneePitch, min: 110.0}
+    max: 0.6
+    cancel: 8
 - name: Splitt_4
   duration: 0.3
   head: [0.0, 0.0]
