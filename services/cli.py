@@ -27,6 +27,9 @@ def _common_world(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--push", action="append", default=[], metavar="TIME:SIDE",
                     help="the thesis's 520 g bottle hits the torso at TIME s from the front or the back")
     ap.add_argument("--json", default=None, metavar="FILE")
+    ap.add_argument("--effort-fraction", default=None, metavar="CLASS=F[,CLASS=F]",
+                    help="identification scans only: another fraction of the derived stall torque for a joint "
+                         "class (head, arm, leg, HipYawPitch) than the calibrated one (docs/calibration.md)")
     _solver_arg(ap)
 
 
@@ -82,13 +85,29 @@ def _pushes(items) -> tuple:
     return tuple(out)
 
 
+def _effort_fraction(text: str | None) -> tuple:
+    if not text:
+        return ()
+    out = []
+    for part in text.split(","):
+        cls, eq, val = part.partition("=")
+        try:
+            out.append((cls.strip(), float(val)))
+        except ValueError:
+            raise UsageError(f"--effort-fraction {part!r}: expected CLASS=FRACTION, e.g. arm=0.66") from None
+        if not eq:
+            raise UsageError(f"--effort-fraction {part!r}: expected CLASS=FRACTION, e.g. arm=0.66")
+    return tuple(out)
+
+
 def _spec(args):
     from services.sim.factory import TrialSpec
 
     spec = TrialSpec(scenario=args.scenario, seed=args.seed, profile=args.randomize, slope_deg=args.slope_deg,
                      slope_dir=args.slope_dir, friction=args.friction, step_height=args.step_height,
                      pushes=_pushes(args.push), solver=_solver(args.solver),
-                     physics_step=_physics_step(args.physics_step))
+                     physics_step=_physics_step(args.physics_step),
+                     effort_fraction=_effort_fraction(getattr(args, "effort_fraction", None)))
     try:
         spec.validate()
     except ValueError as e:

@@ -78,16 +78,25 @@ def joint_level(name: str) -> dict[str, float]:
     return dict(zip(cols, vals))
 
 
-def effort_fraction(name: str) -> float:
-    """The fraction of the derived stall torque a joint has at stiffness 1 (EFFORT_FRACTION_OF_STALL)."""
-    b = base_name(name)
-    return EFFORT_FRACTION_OF_STALL["HipYawPitch" if b == "HipYawPitch" else joint_class(name)]
+EFFORT_CLASSES = tuple(EFFORT_FRACTION_OF_STALL)
 
 
-def effort(name: str) -> float:
+def effort_class(name: str) -> str:
+    """The EFFORT_FRACTION_OF_STALL key of a joint: 'HipYawPitch', else its joint class."""
+    return "HipYawPitch" if base_name(name) == "HipYawPitch" else joint_class(name)
+
+
+def effort_fraction(name: str, override: dict[str, float] | None = None) -> float:
+    """The fraction of the derived stall torque a joint has at stiffness 1 (EFFORT_FRACTION_OF_STALL,
+    or `override`'s value for the joint's class: an identification scan, `--effort-fraction`)."""
+    c = effort_class(name)
+    return (override or {}).get(c, EFFORT_FRACTION_OF_STALL[c])
+
+
+def effort(name: str, override: dict[str, float] | None = None) -> float:
     """Torque at stiffness 1 [N m]: max(NAOqi effort, effort_fraction x derived stall)."""
     jl = joint_level(name)
-    return round(max(joint(name)["effort_urdf"], effort_fraction(name) * jl["stall_torque_Nm"]), 4)
+    return round(max(joint(name)["effort_urdf"], effort_fraction(name, override) * jl["stall_torque_Nm"]), 4)
 
 
 def velocity_limit(name: str) -> float:

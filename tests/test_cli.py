@@ -70,6 +70,9 @@ def test_motions_check_ok_and_bad_file(tmp_path):
     (["table", "--trials", "1", "--solver", "many"], "--solver 'many'"),
     (["evaluate", "--scenario", "back", "--trials", "1", "--physics-step", "0.003"], "--physics-step 0.003"),
     (["bench", "sim", "--seconds", "-1"], "--seconds -1"),
+    (["run", "--scenario", "back", "--effort-fraction", "arm=1.5"], "must be within 0.3..1.0"),
+    (["evaluate", "--scenario", "back", "--effort-fraction", "wing=0.7"], "unknown class 'wing'"),
+    (["evaluate", "--scenario", "back", "--effort-fraction", "arm"], "expected CLASS=FRACTION"),
     (["bench", "sim", "--repeats", "0"], "--repeats 0"),
     (["bench", "sim", "--solver", "15,0"], "--solver '15,0'"),
 ])

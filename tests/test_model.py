@@ -52,3 +52,24 @@ def test_effort_between_naoqi_and_80_percent_stall():
 
 def test_core_joint_order_matches_figures():
     assert list(JOINTS) == F.joint_order()
+
+
+def test_an_effort_fraction_override_scales_only_its_class():
+    """`--effort-fraction arm=0.8` (the calibration's identification scans): the arms' torque at
+    stiffness 1 is that fraction of stall (NAOqi's effort as the floor), the legs keep theirs."""
+    from services import figures as F
+    from services.sim.factory import TrialSpec, build
+    from getup_core.joints import INDEX
+
+    base = build(TrialSpec(scenario="back", seed=3, profile="lab"))
+    scan = build(TrialSpec(scenario="back", seed=3, profile="lab", effort_fraction=(("arm", 0.8),)))
+    try:
+        sp, knee = INDEX["LShoulderPitch"], INDEX["LKneePitch"]
+        ratio = F.effort("LShoulderPitch", {"arm": 0.8}) / F.effort("LShoulderPitch")
+        assert ratio > 1.1
+        assert scan[2].strength[sp] == pytest.approx(base[2].strength[sp] * ratio)
+        assert scan[2].strength[knee] == base[2].strength[knee]
+        assert scan[2].summary()["effort_fraction"] == {"arm": 0.8} and "effort_fraction" not in base[2].summary()
+    finally:
+        base[0].close()
+        scan[0].close()

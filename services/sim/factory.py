@@ -11,6 +11,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from getup_core.joints import MOTORS
+
 from . import scenarios as S
 from .profiles import PROFILES, Condition, draw
 from .simulator import SimConfig, Simulator
@@ -39,6 +41,9 @@ class TrialSpec:
     physics_step: float | None = None
     pushes: tuple = ()  # (time [s], 'front' | 'back'[, impulse N s]): by default the thesis's bottle
     solver: tuple[int, int | None] | None = None  # (solver iterations, non-contact inner iterations or None: adaptive)
+    # ((class, fraction), ...): another effort fraction of stall than figures.EFFORT_FRACTION_OF_STALL
+    # for a joint class, to rerun the calibration's identification scans (docs/calibration.md)
+    effort_fraction: tuple = ()
 
     def validate(self) -> None:
         S.get(self.scenario)
@@ -55,6 +60,13 @@ class TrialSpec:
                 check_solver(*self.solver)
             except ValueError as e:
                 raise ValueError(f"--solver {','.join(str(x) for x in self.solver if x is not None)}: {e}") from None
+        for cls, f in self.effort_fraction:
+            from services import figures as F
+
+            if cls not in F.EFFORT_CLASSES:
+                raise ValueError(f"--effort-fraction {cls}={f}: unknown class {cls!r} (choose from {', '.join(F.EFFORT_CLASSES)})")
+            if not (isinstance(f, (int, float)) and math.isfinite(f) and 0.3 <= f <= 1.0):
+                raise ValueError(f"--effort-fraction {cls}={f}: the fraction of stall must be within 0.3..1.0")
         for t, side, *rest in self.pushes:
             if side not in ("front", "back") or not (math.isfinite(t) and t >= 0):
                 raise ValueError(f"--push {t}:{side}: expected TIME:front or TIME:back with TIME >= 0")
@@ -72,6 +84,17 @@ def slope_direction_deg(d: str | float | None) -> float | None:
     return float(d)
 
 
+def _override_effort(cond: Condition, override: dict[str, float]) -> None:
+    """Another effort fraction for some joint classes, applied as strength (the cap is strength x
+    effort, so the torque, the speed line and the heat per N m are those of the other fraction; only
+    the simulated current sensor keeps the nominal scale)."""
+    from services import figures as F
+
+    for i, name in enumerate(MOTORS):
+        cond.strength[i] *= F.effort(name, override) / F.effort(name)
+    cond.effort_fraction = dict(override)
+
+
 def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
     """Simulator with the robot posed and settled; sim.time == 0 at return."""
     spec.validate()
@@ -87,6 +110,8 @@ def build(spec: TrialSpec) -> tuple[Simulator, S.Start, Condition]:
         cond.slope_dir_deg = sd
     if spec.friction is not None:
         cond.friction = float(spec.friction)
+    if spec.effort_fraction:
+        _override_effort(cond, dict(spec.effort_fraction))
     from .world import Push
 
     world = World(friction=cond.friction, slope_deg=cond.slope_deg, slope_dir_deg=cond.slope_dir_deg,

@@ -56,6 +56,7 @@ class Condition:
     sensor_defect: np.ndarray = field(default_factory=lambda: np.zeros(N_MOTORS, bool))  # frozen reading
     start_temperature: np.ndarray = field(default_factory=lambda: np.full(N_MOTORS, AMBIENT_C))
     field_name: str | None = None  # the lab's field, by name
+    effort_fraction: dict = field(default_factory=dict)  # a scan's override (factory.TrialSpec.effort_fraction)
 
     def summary(self) -> dict:
         """The notable parts, for reports."""
@@ -75,6 +76,8 @@ class Condition:
                if self.start_temperature[i] > 60}
         if hot:
             out["hot_joints_C"] = hot
+        if self.effort_fraction:
+            out["effort_fraction"] = dict(self.effort_fraction)
         return out
 
 
