@@ -190,8 +190,29 @@ keyframes:
       until: {var: torso_pitch, min: -70.0}
       max: 1.0
       cancel: null
+# The arms did not push the trunk up to -70 deg within the wait (it rocks on the wrists at -85..-95
+# with the elbows short of their request at stiffness 0.6): push again at full arm stiffness and
+# wait once more, instead of a sit-up without the height it needs (it falls back).
+- if: {var: torso_pitch, max: -80.0}
+  then:
+  - name: ArmPushing_13b
+    duration: 0.2
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+    left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
+    right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
+    stiffness: {arms: 1.0}
+    abort:
+      pitch: [-110.0, 10.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, min: -70.0}
+      max: 1.0
+      cancel: null
 - name: BackSitUp_14
   duration: 0.3
+  stiffness: {arms: 0.6}
   head: [0.0, 29.5]
   left_arm: [115.0, 0.0, 20.0, -20.0, -30.0, 0.0]
   right_arm: [115.0, 0.0, -20.0, 20.0, 30.0, 0.0]
