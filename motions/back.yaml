@@ -212,7 +212,7 @@ keyframes:
       cancel: null
 - name: BackSitUp_14
   duration: 0.3
-  stiffness: {arms: 0.6}
+  stiffness: {arms: 0.6}  # the motion's arm stiffness again, after ArmPushing_13b's 1.0 (changes persist)
   head: [0.0, 29.5]
   left_arm: [115.0, 0.0, 20.0, -20.0, -30.0, 0.0]
   right_arm: [115.0, 0.0, -20.0, 20.0, 30.0, 0.0]

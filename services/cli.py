@@ -191,10 +191,7 @@ def _motions_ok(directory: str | None = None) -> None:
     from services import motion_loader
 
     try:
-        if directory is None:
-            motion_loader.load_dir()
-        else:
-            motion_loader.load_dir(directory)
+        motion_loader.load_dir(directory or motion_loader.MOTIONS_DIR)
     except MotionError as e:
         raise UsageError(f"motion set: {e}") from None
 
@@ -228,7 +225,7 @@ def _campaign(args):
     """(spec, ablate) of a many-trial command, with its --trials and --workers checked."""
     spec = _spec(args)
     ablate = _ablate(args)
-    _motions_ok()
+    _motions_ok(getattr(args, "motions", None))
     if args.trials < 1:
         raise UsageError(f"--trials {args.trials}: must be at least 1")
     if args.workers < 1:
@@ -240,7 +237,6 @@ def cmd_evaluate(args) -> int:
     from services.evaluate import evaluate
 
     spec, ablate = _campaign(args)
-    _motions_ok(args.motions)
     out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate, motions_dir=args.motions)
     summary = {k: v for k, v in out.items() if k != "results"}
     print(json.dumps(summary, indent=2))

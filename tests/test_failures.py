@@ -94,4 +94,3 @@ def test_backward_forward_and_side_endings():
     assert classify(forward, "aborted") == "hip_lag"
     assert classify([_rec(roll=85, height=0.1)] * 10, "aborted") == "side_not_resolved"
     assert classify([_rec()] * 10, "fell_after_standing") == "residual_momentum"
-

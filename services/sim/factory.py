@@ -60,9 +60,9 @@ class TrialSpec:
                 check_solver(*self.solver)
             except ValueError as e:
                 raise ValueError(f"--solver {','.join(str(x) for x in self.solver if x is not None)}: {e}") from None
-        for cls, f in self.effort_fraction:
-            from services import figures as F
+        from services import figures as F
 
+        for cls, f in self.effort_fraction:
             if cls not in F.EFFORT_CLASSES:
                 raise ValueError(f"--effort-fraction {cls}={f}: unknown class {cls!r} (choose from {', '.join(F.EFFORT_CLASSES)})")
             if not (isinstance(f, (int, float)) and math.isfinite(f) and 0.3 <= f <= 1.0):
