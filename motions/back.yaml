@@ -187,6 +187,41 @@ keyframes:
       pitch: [-110.0, 10.0]
       roll: [-90.0, 90.0]
     wait:
+      # ... or until the trunk rolls back past -105 deg: the push has failed, swing the legs again
+      until:
+        any:
+        - {var: torso_pitch, min: -70.0}
+        - {var: torso_pitch, max: -105.0}
+      max: 1.0
+      cancel: null
+# The leg swing lifted the trunk too little and it rolled back onto the arms (downhill, weak
+# elbows: they stall 12 deg short of their request even at stiffness 1.0 under that load). Raise
+# the legs again and swing them down once more: the new momentum unloads the elbows, which then
+# straighten. The bound is wider here because this is the rescue of that state.
+- if: {var: torso_pitch, max: -100.0}
+  then:
+  - name: ReSwing_13c
+    duration: 0.25
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+    left_leg: [0.0, 0.0, 25.0, 35.0, 50.0, 0.0]
+    right_leg: [null, 0.0, 25.0, 35.0, 50.0, 0.0]
+    stiffness: {arms: 1.0}
+    abort:
+      pitch: [-130.0, 10.0]
+      roll: [-90.0, 90.0]
+  - name: ArmPushing_13d
+    duration: 0.3
+    head: [0.0, 29.5]
+    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+    left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
+    right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
+    abort:
+      pitch: [-130.0, 10.0]
+      roll: [-90.0, 90.0]
+    wait:
       until: {var: torso_pitch, min: -70.0}
       max: 1.0
       cancel: null
@@ -212,7 +247,7 @@ keyframes:
       cancel: null
 - name: BackSitUp_14
   duration: 0.3
-  stiffness: {arms: 0.6}  # the motion's arm stiffness again, after ArmPushing_13b's 1.0 (changes persist)
+  stiffness: {arms: 0.6}  # the motion's arm stiffness again, after the second pushes' 1.0 (changes persist)
   head: [0.0, 29.5]
   left_arm: [115.0, 0.0, 20.0, -20.0, -30.0, 0.0]
   right_arm: [115.0, 0.0, -20.0, 20.0, 30.0, 0.0]
@@ -229,7 +264,7 @@ keyframes:
   left_leg: [-65.62, 18.6, -88.0, 75.5, 51.6, -4.8]
   right_leg: [null, -10.7, -88.0, 73.0, 52.2, 7.6]
   abort:
-    pitch: [-40.0, 40.0]
+    pitch: [-50.0, 40.0]  # -40 aborted robots sitting still at -40 that ArmPush_16 lifts
     roll: [-70.0, 70.0]
   # The thesis's wait at the end of Back: the legs swung forward must have tipped the trunk
   # forward before FromSplit rises onto the left leg, or it falls back (slopes, weak knees).
@@ -237,3 +272,24 @@ keyframes:
     until: {var: torso_pitch, min: -15.0}
     max: 0.5
     cancel: 8
+# The wait ran out with the trunk still leaning back (sitting still at -17..-40 deg: a weak sit-up,
+# downhill). The hands are on the ground behind the seat: straighten the elbows at full stiffness
+# to push the trunk forward. (Reaching forward instead tips it, but HalfSplitt_0 then swings the
+# arms back and loses the hands' support: it fell back.)
+- if: {var: torso_pitch, max: -17.0}
+  then:
+  - name: ArmPush_16
+    duration: 0.3
+    head: [0.0, 29.5]
+    left_arm: [119.5, 7.8, -71.1, -2.0, -90.0, 0.0]
+    right_arm: [119.5, -0.4, 87.5, 2.0, 90.0, 0.0]
+    left_leg: [null, null, null, null, null, null]
+    right_leg: [null, null, null, null, null, null]
+    stiffness: {arms: 1.0}
+    abort:
+      pitch: [-50.0, 40.0]
+      roll: [-70.0, 70.0]
+    wait:
+      until: {var: torso_pitch, min: -15.0}
+      max: 0.5
+      cancel: 8
