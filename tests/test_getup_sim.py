@@ -31,3 +31,31 @@ def test_a_lab_robot_stands_with_the_methods_and_fails_without_them():
     assert on["attempt_outcomes"][0]["outcome"] == "stood", on["attempt_outcomes"]
     assert off["attempt_outcomes"][0]["outcome"] != "stood", off["attempt_outcomes"]
     assert off["attempt_outcomes"][0]["failure_class"] is not None
+
+
+@pytest.mark.parametrize("seed, rescue", [(7104, "ArmPush_16"), (7105, "ReSwing_13c")])
+def test_the_backs_rescues_lift_a_trunk_that_leans_back_on_a_downhill(seed, rescue):
+    """Two `lab` robots on the 2.1 deg downhill whose first attempt used to fall back (traced in
+    docs/methods.md): 7104 sits still at -19 deg after Splitt_15's wait, and the elbows push it
+    forward; 7105's trunk rolls back onto weak elbows in ArmPushing_13, and the legs swing again.
+    Both stand on the first attempt, judged by ground truth, and the rescue ran in it."""
+    from services.engine_setup import load_engine
+    from services.loop import trial_loop
+    from services.robot import SimRobot
+
+    spec = TrialSpec(scenario="back", seed=seed, profile="lab", slope_deg=2.1, slope_dir="downhill")
+    played = set()
+
+    def observe(k, frame, req, status, truth) -> bool:
+        if status.attempt == 1 and status.keyframe_name:
+            played.add(status.keyframe_name)
+        return status.attempt > 1
+
+    robot = SimRobot()
+    try:
+        trial_loop(robot, spec, load_engine().step, 500, observe)
+    finally:
+        robot.close()
+    assert rescue in played, sorted(played)
+    r = run_trial(spec, max_seconds=12.0)  # the rescue costs time: standing, 1 s hold, 3 s watched
+    assert r["attempt_outcomes"][0]["outcome"] == "stood", r["attempt_outcomes"]
