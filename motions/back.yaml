@@ -167,22 +167,22 @@ keyframes:
   - name: ErrorPhase_12
     duration: 0.3
     head: [0.0, 29.5]
-    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
-    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
-    left_leg: [0.0, 0.0, 25.0, 35.0, 50.0, 0.0]
-    right_leg: [null, 0.0, 25.0, 35.0, 50.0, 0.0]
+    left_arm: &push_arm_l [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
+    right_arm: &push_arm_r [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
+    left_leg: &legs_up_l [0.0, 0.0, 25.0, 35.0, 50.0, 0.0]
+    right_leg: &legs_up_r [null, 0.0, 25.0, 35.0, 50.0, 0.0]
     abort:
       pitch: [-180.0, 10.0]
       roll: [-90.0, 90.0]
   - name: ArmPushing_13
     # abort pitch -110 (was -95) in all ArmPushing keyframes: with a 2 ms step or a converged
-    # solver the trunk tips 1-9 deg further back here and still gets up (README "Solver convergence")
+    # solver the trunk tips 1-9 deg further back here and still gets up (docs/physics.md "Solver convergence")
     duration: 0.3
     head: [0.0, 29.5]
-    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
-    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
-    left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
-    right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
+    left_arm: *push_arm_l
+    right_arm: *push_arm_r
+    left_leg: &legs_down_l [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
+    right_leg: &legs_down_r [null, 0.0, -55.0, 57.0, 53.4, 0.0]
     abort:
       pitch: [-110.0, 10.0]
       roll: [-90.0, 90.0]
@@ -200,13 +200,14 @@ keyframes:
 # straighten. The bound is wider here because this is the rescue of that state.
 - if: {var: torso_pitch, max: -100.0}
   then:
+  # ErrorPhase_12's pose (legs raised), then ArmPushing_13's (legs swung down)
   - name: ReSwing_13c
     duration: 0.25
     head: [0.0, 29.5]
-    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
-    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
-    left_leg: [0.0, 0.0, 25.0, 35.0, 50.0, 0.0]
-    right_leg: [null, 0.0, 25.0, 35.0, 50.0, 0.0]
+    left_arm: *push_arm_l
+    right_arm: *push_arm_r
+    left_leg: *legs_up_l
+    right_leg: *legs_up_r
     stiffness: {arms: 1.0}
     abort:
       pitch: [-130.0, 10.0]
@@ -214,10 +215,10 @@ keyframes:
   - name: ArmPushing_13d
     duration: 0.3
     head: [0.0, 29.5]
-    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
-    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
-    left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
-    right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
+    left_arm: *push_arm_l
+    right_arm: *push_arm_r
+    left_leg: *legs_down_l
+    right_leg: *legs_down_r
     abort:
       pitch: [-130.0, 10.0]
       roll: [-90.0, 90.0]
@@ -233,10 +234,10 @@ keyframes:
   - name: ArmPushing_13b
     duration: 0.2
     head: [0.0, 29.5]
-    left_arm: [119.5, 12.0, 5.0, -85.0, -30.0, 0.0]
-    right_arm: [119.5, -12.0, -5.0, 85.0, 30.0, 0.0]
-    left_leg: [0.0, 0.0, -55.0, 57.0, 52.86, 0.0]
-    right_leg: [null, 0.0, -55.0, 57.0, 53.4, 0.0]
+    left_arm: *push_arm_l
+    right_arm: *push_arm_r
+    left_leg: *legs_down_l
+    right_leg: *legs_down_r
     stiffness: {arms: 1.0}
     abort:
       pitch: [-110.0, 10.0]

@@ -39,23 +39,11 @@ def test_the_backs_rescues_lift_a_trunk_that_leans_back_on_a_downhill(seed, resc
     docs/methods.md): 7104 sits still at -19 deg after Splitt_15's wait, and the elbows push it
     forward; 7105's trunk rolls back onto weak elbows in ArmPushing_13, and the legs swing again.
     Both stand on the first attempt, judged by ground truth, and the rescue ran in it."""
-    from services.engine_setup import load_engine
-    from services.loop import trial_loop
-    from services.robot import SimRobot
+    from services.trace import Trace
 
     spec = TrialSpec(scenario="back", seed=seed, profile="lab", slope_deg=2.1, slope_dir="downhill")
-    played = set()
-
-    def observe(k, frame, req, status, truth) -> bool:
-        if status.attempt == 1 and status.keyframe_name:
-            played.add(status.keyframe_name)
-        return status.attempt > 1
-
-    robot = SimRobot()
-    try:
-        trial_loop(robot, spec, load_engine().step, 500, observe)
-    finally:
-        robot.close()
+    trace = Trace()
+    r = run_trial(spec, trace=trace, max_seconds=12.0)  # the rescue costs time: standing, 1 s hold, 3 s watched
+    played = {kf for kf, a in zip(trace.keyframe_name, trace.attempt) if a == 1 and kf}
     assert rescue in played, sorted(played)
-    r = run_trial(spec, max_seconds=12.0)  # the rescue costs time: standing, 1 s hold, 3 s watched
     assert r["attempt_outcomes"][0]["outcome"] == "stood", r["attempt_outcomes"]
