@@ -197,3 +197,27 @@ def measured_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float
     """CoM_foot [mm] from measured joint angles and the fused torso angles."""
     com, corners = model.com_and_soles(q)
     return com_foot(com, corners, up_from_angles(pitch, roll), np.array([1.0, 0.0, 0.0]))
+
+
+FEET_LOADED_N = 3.0  # both feet's FSRs together: the soles carry weight
+FEET_COPLANAR_DEG = 5.0  # the two sole normals within this: both soles flat on one plane
+
+
+def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float,
+                            fsr_total: float) -> tuple[np.ndarray, bool]:
+    """CoM_foot [mm] with the soles as the reference of "up" where they can be: (estimate, used).
+
+    When the feet carry weight and their two sole normals agree (both soles flat on one plane),
+    that plane is the floor, and the CoM projected along its normal needs no torso orientation
+    at all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere it
+    falls back to the fused angles. The floor normal is gravity's only on level ground: on a slope
+    of s degrees the estimate is off by about the CoM height times tan(s) (9 mm at 2.1 deg). The
+    engine does not use it (docs/methods.md, "CoM_foot"); `nao-getup bench kinematics` reports it.
+    """
+    R, _ = model.frames(q)
+    (lc, ld), (rc, rd) = model.feet
+    nl, nr = R[lc, ld][:, 2], R[rc, rd][:, 2]
+    com, corners = model.com_and_soles(q)
+    flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))
+    up = nl + nr if flat else up_from_angles(pitch, roll)
+    return com_foot(com, corners, up, np.array([1.0, 0.0, 0.0])), flat

@@ -6,7 +6,11 @@ same support rectangle) compares getup_core.kinematics' CoM_foot with the truth 
 (Simulator.true_com_foot, the same definition). Two estimates are reported:
 - `fused`: measured joint angles and the frame's fused torso angles (what the controller uses);
 - `true_orientation`: measured joint angles and the simulator's true torso orientation, which
-  isolates the kinematics (link figures, joint readings) from the IMU's tilt error.
+  isolates the kinematics (link figures, joint readings) from the IMU's tilt error;
+- `feet_reference`: the soles as the reference of up where both are loaded and coplanar, else the
+  fused angles (getup_core.kinematics.feet_reference_com_foot; not used by the engine).
+Frames count as "on the ground" with all eight sole corners within `band` [m] of the lowest: the
+support band (30 mm) and a flat-soles band (5 mm).
 """
 from __future__ import annotations
 
@@ -14,8 +18,9 @@ import numpy as np
 
 
 def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile: str = "none") -> dict:
-    """Per-frame errors [mm] (both soles on the ground) of the two estimates, and which frames stood."""
-    from getup_core.kinematics import SUPPORT_TOLERANCE_M, BodyModel, measured_com_foot
+    """Per-frame errors [mm] (both soles within the support band) of the three estimates, which
+    frames stood, and each frame's sole-corner height spread [m] (`spread`, to pick a tighter band)."""
+    from getup_core.kinematics import SUPPORT_TOLERANCE_M, BodyModel, feet_reference_com_foot, measured_com_foot
     from services import figures as F
     from services.engine_setup import load_engine
     from services.loop import trial_loop
@@ -25,7 +30,7 @@ def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile:
     body = BodyModel.from_figures(F.figures())
     engine = load_engine()
     robot = SimRobot()
-    fused, true_o, standing = [], [], []
+    fused, true_o, feet, standing, spread = [], [], [], [], []
 
     def observe(k, f, req, st, gt) -> bool:
         sim = robot.sim
@@ -36,7 +41,11 @@ def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile:
         pitch, roll = sim.true_angles()
         fused.append(float(np.hypot(*(measured_com_foot(body, f.q, f.torso_pitch, f.torso_roll) - truth))))
         true_o.append(float(np.hypot(*(measured_com_foot(body, f.q, pitch, roll) - truth))))
+        cf, _ = feet_reference_com_foot(body, f.q, f.torso_pitch, f.torso_roll,
+                                        float(f.fsr_left.sum() + f.fsr_right.sum()))
+        feet.append(float(np.hypot(*(cf - truth))))
         standing.append(st.state == "standing")
+        spread.append(float(h.max() - h.min()))
         return False
 
     try:
@@ -44,7 +53,8 @@ def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile:
                    int(seconds / 0.01), observe)
     finally:
         robot.close()
-    return {"fused": np.array(fused), "true_orientation": np.array(true_o), "standing": np.array(standing, bool)}
+    return {"fused": np.array(fused), "true_orientation": np.array(true_o), "feet_reference": np.array(feet),
+            "standing": np.array(standing, bool), "spread": np.array(spread)}
 
 
 def _pct(x: np.ndarray) -> dict:
@@ -54,12 +64,17 @@ def _pct(x: np.ndarray) -> dict:
             "p95": round(float(np.percentile(x, 95)), 2), "max": round(float(x.max()), 2)}
 
 
-def run(seeds=(0, 1, 2)) -> dict:
-    out = {"benchmark": "kinematics", "unit": "mm, |CoM_foot estimate - truth| on frames with both soles flat on the ground",
+def run(seeds=(0, 1, 2), profiles=("none", "lab")) -> dict:
+    out = {"benchmark": "kinematics", "unit": "mm, |CoM_foot estimate - truth| on frames with both soles on the ground",
            "seeds": list(seeds)}
-    for sc in ("front", "back"):
-        errs = [com_foot_errors(sc, s) for s in seeds]
-        cat = {k: np.concatenate([e[k] for e in errs]) for k in ("fused", "true_orientation", "standing")}
-        out[sc] = {"fused": _pct(cat["fused"]), "true_orientation": _pct(cat["true_orientation"]),
-                   "fused_while_standing": _pct(cat["fused"][cat["standing"]])}
+    keys = ("fused", "true_orientation", "feet_reference")
+    for profile in profiles:
+        for sc in ("front", "back"):
+            errs = [com_foot_errors(sc, s, profile=profile) for s in seeds]
+            cat = {k: np.concatenate([e[k] for e in errs]) for k in keys + ("standing", "spread")}
+            for band_name, band in (("support_band_30mm", 0.03), ("flat_soles_5mm", 0.005)):
+                m = cat["spread"] <= band
+                row = {k: _pct(cat[k][m]) for k in keys}
+                row["fused_while_standing"] = _pct(cat["fused"][m & cat["standing"]])
+                out.setdefault(profile, {}).setdefault(band_name, {})[sc] = row
     return out
