@@ -246,6 +246,7 @@ def cmd_evaluate(args) -> int:
 
 def cmd_setpoints(args) -> int:
     """The balancer's setpoints from good runs (services/setpoints.py)."""
+    from getup_core.keyframes import MotionError
     from services import motion_loader
     from services import setpoints as SP
 
@@ -266,7 +267,10 @@ def cmd_setpoints(args) -> int:
         for r in rows:
             print(f"  {r['keyframe']:32s} n={r['n']:3d}  mean {r['mean']}  setpoint {r['setpoint']}")
         if args.write and rows:
-            print(f"  wrote {SP.write(n, rows).name}")
+            try:
+                print(f"  wrote {SP.write(n, rows).name}")
+            except MotionError as e:  # the good file stays as it was
+                raise UsageError(f"--write {n}: {e}") from None
     _write_json(args.json, out)
     return 0
 

@@ -80,23 +80,72 @@ def setpoints(ends: dict, motion: str, shift_mm: float = SHIFT_MM) -> list[dict]
     return rows
 
 
-def write(motion: str, rows: list[dict]) -> Path:
-    """Set setpoint_mm of the named keyframes in the motion's file (the file is rewritten as dumped)."""
-    path = next(p for p in sorted(motion_loader.MOTIONS_DIR.glob("*.yaml"))
-                if yaml.safe_load(p.read_text()).get("name") == motion)
-    d = yaml.safe_load(path.read_text())
-    by_name = {r["keyframe"]: r["setpoint"] for r in rows}
+def _setpoint_spans(text: str, names: set[str]) -> dict[str, tuple[int, int]]:
+    """Keyframe name -> (start, end) character span of its balance.setpoint_mm value in `text`.
 
-    def walk(items):
-        for it in items:
-            if "if" in it:
+    Found on the composed YAML node tree (which carries each node's position), so an edit can
+    replace just those characters and keep the file's comments, anchors and layout. A setpoint
+    that is an alias of another's shares its span."""
+    root = yaml.compose(text)
+
+    def get(node, key):
+        if isinstance(node, yaml.MappingNode):
+            for k, v in node.value:
+                if k.value == key:
+                    return v
+        return None
+
+    spans: dict[str, tuple[int, int]] = {}
+
+    def walk(seq):
+        for it in seq.value if isinstance(seq, yaml.SequenceNode) else ():
+            if get(it, "if") is not None:
                 for k in ("then", "else"):
-                    walk(it.get(k, []))
-                for e in it.get("elif", []):
-                    walk(e["then"])
-            elif it.get("name") in by_name and it.get("balance"):
-                it["balance"]["setpoint_mm"] = [float(v) for v in by_name[it["name"]]]
-    walk(d["keyframes"])
-    path.write_text(yaml.safe_dump(d, sort_keys=False, default_flow_style=None, width=140), encoding="utf-8")
-    motion_loader.load_dir()  # the result must still load
+                    if get(it, k) is not None:
+                        walk(get(it, k))
+                for e in (get(it, "elif").value if get(it, "elif") is not None else ()):
+                    walk(get(e, "then"))
+                continue
+            name, bal = get(it, "name"), get(it, "balance")
+            sp = get(bal, "setpoint_mm") if bal is not None else None
+            if name is not None and name.value in names and sp is not None:
+                spans[name.value] = (sp.start_mark.index, sp.end_mark.index)
+
+    walk(get(root, "keyframes"))
+    return spans
+
+
+def write(motion: str, rows: list[dict], directory: Path | str = motion_loader.MOTIONS_DIR) -> Path:
+    """Set setpoint_mm of the named keyframes in the motion's file.
+
+    Only the setpoint values' characters change: comments, anchors and layout stay. The edited set
+    is loaded (with every other file of the directory) before it replaces the file, so a setpoint
+    that does not validate never replaces a good motion file. Keyframes whose setpoints are one
+    YAML alias and get different values are refused: the edit would change both."""
+    directory = Path(directory)
+    paths = sorted(directory.glob("*.yaml"))
+    path = next((p for p in paths if (yaml.safe_load(p.read_text(encoding="utf-8")) or {}).get("name") == motion), None)
+    if path is None:
+        raise motion_loader.MotionError(f"{directory.name}: no motion file named {motion}")
+    text = path.read_text(encoding="utf-8")
+    by_name = {r["keyframe"]: [round(float(v), 1) for v in r["setpoint"]] for r in rows}
+    spans = _setpoint_spans(text, set(by_name))
+    missing = sorted(set(by_name) - set(spans))
+    if missing:
+        raise motion_loader.MotionError(f"{path.name}: {motion}: no balance.setpoint_mm in keyframe(s) {', '.join(missing)}")
+    edits: dict[tuple[int, int], list[float]] = {}
+    for name, span in spans.items():
+        if span in edits and edits[span] != by_name[name]:
+            raise motion_loader.MotionError(f"{path.name}: {motion}: keyframe {name}: its setpoint_mm is an alias "
+                                            "shared with another keyframe that gets a different value")
+        edits[span] = by_name[name]
+    for (start, end), v in sorted(edits.items(), reverse=True):
+        text = text[:start] + f"[{v[0]}, {v[1]}]" + text[end:]
+    tmp = path.with_name(f".{path.name}.new")
+    tmp.write_text(text, encoding="utf-8")
+    try:
+        motion_loader.load_files([p for p in paths if p != path] + [tmp])  # the result must load
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
     return path

@@ -45,3 +45,36 @@ def test_a_bound_study_attempt_names_its_first_crossing():
     a = first_attempt({"attempt_outcomes": [{"outcome": "fell", "motion": "front_fast", "end": 0.055}], "seed": 3}, _trace())
     assert a["first_crossing"] == "front_fast/b" and not a["stood"]
     assert a["ends"] == {"front_fast/a": 20.0, "front_fast/b": 30.0}
+
+
+def test_writing_setpoints_keeps_the_files_comments_and_refuses_a_bad_value(tmp_path):
+    """`setpoints --write` edits only the setpoint values: comments and anchors stay, and a value
+    the validator rejects never replaces the good file."""
+    import shutil
+
+    import pytest
+    import yaml
+
+    from getup_core.keyframes import MotionError
+    from services import motion_loader
+    from services.setpoints import write
+
+    for p in motion_loader.MOTIONS_DIR.glob("*.yaml"):
+        shutil.copy(p, tmp_path / p.name)
+    path = tmp_path / "from_split.yaml"
+    before = path.read_text()
+    names = [kf.name for kf in motion_loader.load_dir(tmp_path)["from_split"].keyframes() if kf.balance is not None]
+    write("from_split", [{"keyframe": names[0], "setpoint": [-12.34, 5.0]}], tmp_path)
+    after = path.read_text()
+    kf = next(k for k in motion_loader.load_dir(tmp_path)["from_split"].keyframes() if k.name == names[0])
+    assert tuple(kf.balance.setpoint) == (-12.3, 5.0)
+    assert [ln for ln in before.splitlines() if "#" in ln] == [ln for ln in after.splitlines() if "#" in ln]
+    assert len(before.splitlines()) == len(after.splitlines())
+    changed = [(a, b) for a, b in zip(before.splitlines(), after.splitlines()) if a != b]
+    assert len(changed) == 1 and "[-12.3, 5.0]" in changed[0][1]
+    with pytest.raises(MotionError, match="setpoint_mm"):
+        write("from_split", [{"keyframe": names[0], "setpoint": [900.0, 0.0]}], tmp_path)
+    assert path.read_text() == after and not list(tmp_path.glob(".*.new"))
+    with pytest.raises(MotionError, match="no balance.setpoint_mm"):
+        write("from_split", [{"keyframe": "NoSuchKeyframe", "setpoint": [0.0, 0.0]}], tmp_path)
+    assert yaml.safe_load(after)["name"] == "from_split"
