@@ -145,6 +145,12 @@ class BodyModel:
 
     def com_and_soles(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Whole-body CoM (3,) and the 8 sole corners (8, 3), in the torso frame [m]."""
+        com, corners, _ = self.com_soles_normals(q)
+        return com, corners
+
+    def com_soles_normals(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Whole-body CoM (3,), the 8 sole corners (8, 3) and the two sole normals (2, 3: left,
+        right), in the torso frame, from one forward pass."""
         R, p = self.frames(q)
         link = np.matmul(R, self.com)
         link += p
@@ -155,7 +161,7 @@ class BodyModel:
         corners[:4] += p[lc, ld, :, 0]
         np.matmul(self.sole[1], R[rc, rd].T, out=corners[4:])
         corners[4:] += p[rc, rd, :, 0]
-        return com, corners
+        return com, corners, np.stack([R[lc, ld][:, 2], R[rc, rd][:, 2]])
 
 
 _EYE = np.eye(3)
@@ -207,17 +213,14 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
                             fsr_total: float) -> tuple[np.ndarray, bool]:
     """CoM_foot [mm] with the soles as the reference of "up" where they can be: (estimate, used).
 
-    When the feet carry weight and their two sole normals agree (both soles flat on one plane),
-    that plane is the floor, and the CoM projected along its normal needs no torso orientation
-    at all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere it
-    falls back to the fused angles. The floor normal is gravity's only on level ground: on a slope
-    of s degrees the estimate is off by about the CoM height times tan(s) (9 mm at 2.1 deg). The
-    engine does not use it (docs/methods.md, "CoM_foot"); `nao-getup bench kinematics` reports it.
+    The engine's estimate. When the feet carry weight and their two sole normals agree (both soles
+    flat on one plane), that plane is the floor, and the CoM projected along its normal needs no
+    torso orientation at all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out.
+    Elsewhere (sitting, a foot lifted or on its edge) the fused angles give up. The floor normal is
+    gravity's only on level ground: on a slope of s degrees the estimate is off by about the CoM
+    height times tan(s) (4 mm at 0.7 deg, 9 mm at 2.1 deg) (docs/methods.md, "CoM_foot").
     """
-    R, _ = model.frames(q)
-    (lc, ld), (rc, rd) = model.feet
-    nl, nr = R[lc, ld][:, 2], R[rc, rd][:, 2]
-    com, corners = model.com_and_soles(q)
+    com, corners, (nl, nr) = model.com_soles_normals(q)
     flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))
     up = nl + nr if flat else up_from_angles(pitch, roll)
     return com_foot(com, corners, up, np.array([1.0, 0.0, 0.0])), flat
