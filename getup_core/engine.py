@@ -47,7 +47,7 @@ from .balancer import Balancer, BalancerConfig
 from .compensation import Compensator, Entry
 from .joints import INDEX, N_MOTORS
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
-from .kinematics import ArmGeometry, BodyModel, feet_reference_com_foot
+from .kinematics import ArmGeometry, BodyModel, measured_com_foot
 from .limits import JointLimits
 from .messages import FRAME_SECONDS, JointRequest, SensorFrame, Status
 
@@ -366,8 +366,7 @@ class GetUpEngine:
         if bal is None:
             self.com_foot = None
             return self.balancer.idle()
-        cf, _ = feet_reference_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll,
-                                        float(frame.fsr_left.sum() + frame.fsr_right.sum()))
+        cf = measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
         self.com_foot = cf
         if p.sp_prev is None:
             p.sp_prev = cf.copy()

@@ -213,12 +213,14 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
                             fsr_total: float) -> tuple[np.ndarray, bool]:
     """CoM_foot [mm] with the soles as the reference of "up" where they can be: (estimate, used).
 
-    The engine's estimate. When the feet carry weight and their two sole normals agree (both soles
-    flat on one plane), that plane is the floor, and the CoM projected along its normal needs no
-    torso orientation at all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out.
-    Elsewhere (sitting, a foot lifted or on its edge) the fused angles give up. The floor normal is
-    gravity's only on level ground: on a slope of s degrees the estimate is off by about the CoM
-    height times tan(s) (4 mm at 0.7 deg, 9 mm at 2.1 deg) (docs/methods.md, "CoM_foot").
+    When the feet carry weight and their two sole normals agree (both soles flat on one plane),
+    that plane is the floor, and the CoM projected along its normal needs no torso orientation at
+    all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere (sitting,
+    a foot lifted or on its edge) the fused angles give up. Not the engine's estimate: the sole
+    normals come through the whole leg chain, whose encoder offsets and play add up on a worn
+    robot, and the floor normal is gravity's only on level ground (off by the CoM height times
+    tan(slope)). `nao-getup bench kinematics` reports it; docs/methods.md ("CoM_foot") says why it
+    was tried in the engine and taken out.
     """
     com, corners, (nl, nr) = model.com_soles_normals(q)
     flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))

@@ -4,11 +4,11 @@ Along recorded get-ups (front and back, profile none), every frame on which both
 the ground (all eight corners within the support band of the lowest, so both estimates span the
 same support rectangle) compares getup_core.kinematics' CoM_foot with the truth computed from Bullet's link poses
 (Simulator.true_com_foot, the same definition). Two estimates are reported:
-- `fused`: measured joint angles and the frame's fused torso angles everywhere;
+- `fused`: measured joint angles and the frame's fused torso angles (what the engine uses);
 - `true_orientation`: measured joint angles and the simulator's true torso orientation, which
   isolates the kinematics (link figures, joint readings) from the IMU's tilt error;
-- `feet_reference`: what the engine uses: the soles as the reference of up where both are loaded
-  and coplanar, else the fused angles (getup_core.kinematics.feet_reference_com_foot).
+- `feet_reference`: the soles as the reference of up where both are loaded and coplanar, else the
+  fused angles (getup_core.kinematics.feet_reference_com_foot; tried in the engine, taken out).
 Frames count as "on the ground" with all eight sole corners within `band` [m] of the lowest: the
 support band (30 mm) and a flat-soles band (5 mm).
 """
@@ -64,7 +64,7 @@ def _pct(x: np.ndarray) -> dict:
             "p95": round(float(np.percentile(x, 95)), 2), "max": round(float(x.max()), 2)}
 
 
-def run(seeds=(0, 1, 2), profiles=("none", "lab")) -> dict:
+def run(seeds=(0, 1, 2), profiles=("none", "lab", "demo")) -> dict:
     out = {"benchmark": "kinematics", "unit": "mm, |CoM_foot estimate - truth| on frames with both soles on the ground",
            "seeds": list(seeds)}
     keys = ("fused", "true_orientation", "feet_reference")

@@ -58,8 +58,8 @@ def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
     assert float(np.max(e["true_orientation"])) <= 3.0
     standing = e["fused"][e["standing"]]
     assert standing.size > 100 and float(np.median(standing)) <= 3.0
-    # Soles flat on the floor (5 mm band): the engine's estimate (the soles as the reference of up)
-    # is within 3 mm with room; the fused angles alone keep the IMU's tilt error (docs/methods.md).
+    # Soles flat on the floor (5 mm band) of a new robot: the soles as the reference of up remove
+    # the fused tilt's error, which the fused estimate keeps (docs/methods.md, "CoM_foot").
     flat = e["spread"] <= 0.005
     assert flat.sum() > 200
     assert float(np.median(e["feet_reference"][flat])) <= 1.5 < float(np.median(e["fused"][flat]))
