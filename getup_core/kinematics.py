@@ -216,11 +216,10 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     When the feet carry weight and their two sole normals agree (both soles flat on one plane),
     that plane is the floor, and the CoM projected along its normal needs no torso orientation at
     all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere (sitting,
-    a foot lifted or on its edge) the fused angles give up. Not the engine's estimate: the sole
-    normals come through the whole leg chain, whose encoder offsets and play add up on a worn
-    robot, and the floor normal is gravity's only on level ground (off by the CoM height times
-    tan(slope)). `nao-getup bench kinematics` reports it; docs/methods.md ("CoM_foot") says why it
-    was tried in the engine and taken out.
+    a foot lifted or on its edge) the fused angles give up. The floor normal is gravity's only on
+    level ground (off by the CoM height times tan(slope)). Not the engine's estimate: the motions'
+    hand-set balancer setpoints were tuned with the fused estimate and its bias, and with this one
+    hot robots tip back (docs/methods.md, "CoM_foot"); `nao-getup bench kinematics` reports it.
     """
     com, corners, (nl, nr) = model.com_soles_normals(q)
     flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))
