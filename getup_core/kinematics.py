@@ -148,9 +148,10 @@ class BodyModel:
         com, corners, _ = self.com_soles_normals(q)
         return com, corners
 
-    def com_soles_normals(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Whole-body CoM (3,), the 8 sole corners (8, 3) and the two sole normals (2, 3: left,
-        right), in the torso frame, from one forward pass."""
+    def com_soles_normals(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:
+        """Whole-body CoM (3,), the 8 sole corners (8, 3) and the two sole normals ((3,) left,
+        (3,) right), in the torso frame, from one forward pass (the normals are views: no copy on
+        the engine's path, which needs only the first two)."""
         R, p = self.frames(q)
         link = np.matmul(R, self.com)
         link += p
@@ -161,7 +162,7 @@ class BodyModel:
         corners[:4] += p[lc, ld, :, 0]
         np.matmul(self.sole[1], R[rc, rd].T, out=corners[4:])
         corners[4:] += p[rc, rd, :, 0]
-        return com, corners, np.stack([R[lc, ld][:, 2], R[rc, rd][:, 2]])
+        return com, corners, (R[lc, ld][:, 2], R[rc, rd][:, 2])
 
 
 _EYE = np.eye(3)
