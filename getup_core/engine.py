@@ -47,7 +47,7 @@ from .balancer import Balancer, BalancerConfig
 from .compensation import Compensator, Entry
 from .joints import INDEX, N_MOTORS
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
-from .kinematics import ArmGeometry, BodyModel, measured_com_foot
+from .kinematics import ArmGeometry, BodyModel, feet_reference_com_foot, measured_com_foot
 from .limits import JointLimits
 from .messages import FRAME_SECONDS, JointRequest, SensorFrame, Status
 
@@ -74,6 +74,9 @@ class EngineConfig:
     aborts: bool = True  # False: bounds are checked and reported (`crossing`) but never abort (bound studies)
     balancer: bool = True  # the CoM_foot PID (needs a BodyModel); False = ablated
     compensation: bool = True  # joint compensation; False = ablated
+    # the balancer's CoM_foot: "fused" (the frame's fused angles, what the motions were tuned with)
+    # or "feet" (the soles as the reference of up where they lie flat; measured, docs/methods.md)
+    com_reference: str = "fused"
     balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
 
 
@@ -366,7 +369,11 @@ class GetUpEngine:
         if bal is None:
             self.com_foot = None
             return self.balancer.idle()
-        cf = measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
+        if self.cfg.com_reference == "feet":
+            cf, _ = feet_reference_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll,
+                                            float(frame.fsr_left.sum() + frame.fsr_right.sum()))
+        else:
+            cf = measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
         self.com_foot = cf
         if p.sp_prev is None:
             p.sp_prev = cf.copy()

@@ -237,7 +237,8 @@ def cmd_evaluate(args) -> int:
     from services.evaluate import evaluate
 
     spec, ablate = _campaign(args)
-    out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate, motions_dir=args.motions)
+    out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate, motions_dir=args.motions,
+                   com_reference=args.com_reference)
     summary = {k: v for k, v in out.items() if k != "results"}
     print(json.dumps(summary, indent=2))
     _write_json(args.json, out)
@@ -508,6 +509,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
     p.add_argument("--motions", default=None, metavar="DIR",
                    help="a variant motion set (a copy of motions/ with a change under study) instead of motions/")
+    p.add_argument("--com-reference", default="fused", choices=["fused", "feet"],
+                   help="the balancer's CoM_foot: the fused IMU angles (default, what the motions are tuned with) "
+                        "or the soles where both lie flat (measured, docs/methods.md)")
     p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser("table", help="campaigns as a table: all get-up scenarios on one profile, or a preset")

@@ -10,6 +10,7 @@ from . import figures as F
 from . import motion_loader
 
 ABLATIONS = ("balancer", "compensation", "conditions")
+COM_REFERENCES = ("fused", "feet")  # EngineConfig.com_reference
 
 
 def check_ablate(ablate) -> tuple[str, ...]:
@@ -20,11 +21,14 @@ def check_ablate(ablate) -> tuple[str, ...]:
 
 
 def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None, aborts: bool = True,
-                motions: dict[str, Motion] | None = None) -> GetUpEngine:
+                motions: dict[str, Motion] | None = None, com_reference: str = "fused") -> GetUpEngine:
     motions = motion_loader.load_dir() if motions is None else motions
     check_ablate(ablate)
+    if com_reference not in COM_REFERENCES:
+        raise ValueError(f"--com-reference {com_reference!r}: choose from {', '.join(COM_REFERENCES)}")
     if "conditions" in ablate:
         motions = {k: without_conditions(m) for k, m in motions.items()}
-    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate, aborts=aborts)
+    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate, aborts=aborts,
+                          com_reference=com_reference)
     return GetUpEngine(motions, motion_loader.limits(), config, ArmGeometry.from_figures(F.figures()),
                        first_motion=first_motion, body=BodyModel.from_figures(F.figures()))

@@ -32,8 +32,8 @@ def wilson(successes: int, n: int, z: float = 1.96) -> list[float]:
 
 
 def _one(args):
-    spec, ablate, motions_dir = args
-    return run_trial(spec, ablate=ablate, motions_dir=motions_dir)
+    spec, ablate, motions_dir, com_reference = args
+    return run_trial(spec, ablate=ablate, motions_dir=motions_dir, com_reference=com_reference)
 
 
 def _pct(xs, ps):
@@ -73,11 +73,12 @@ def summarize(results: list[dict]) -> dict:
 
 
 def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True,
-             motions_dir: str | None = None) -> dict:
-    """motions_dir: run a variant motion set instead of motions/ (recorded in the summary)."""
+             motions_dir: str | None = None, com_reference: str = "fused") -> dict:
+    """motions_dir: run a variant motion set instead of motions/ (recorded in the summary).
+    com_reference: the balancer's CoM_foot estimate, another than "fused" recorded in the summary."""
     from tqdm import tqdm
 
-    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate, motions_dir) for i in range(trials)]
+    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate, motions_dir, com_reference) for i in range(trials)]
     results = []
     if workers <= 1:
         it = map(_one, jobs)
@@ -89,5 +90,7 @@ def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, 
                 results.append(r)
     results.sort(key=lambda r: r["seed"])
     extra = {} if motions_dir is None else {"motions_dir": str(motions_dir)}
+    if com_reference != "fused":
+        extra["com_reference"] = com_reference
     return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "ablate": list(ablate), **extra,
             **summarize(results), "results": results}

@@ -43,13 +43,15 @@ def _failure_class(gt, status) -> str:
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
               snapshots: str | None = None, max_seconds: float = MAX_SECONDS, first_motion: str | None = None,
-              aborts: bool = True, motions_dir: str | None = None) -> dict:
+              aborts: bool = True, motions_dir: str | None = None, com_reference: str = "fused") -> dict:
     """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py).
-    motions_dir: another motion set than motions/ (a variant under study: `evaluate --motions`)."""
+    motions_dir: another motion set than motions/ (a variant under study: `evaluate --motions`).
+    com_reference: the balancer's CoM_foot estimate (EngineConfig.com_reference)."""
     from . import motion_loader
 
     engine = load_engine(ablate, first_motion, aborts,
-                         motions=None if motions_dir is None else motion_loader.load_dir(motions_dir))
+                         motions=None if motions_dir is None else motion_loader.load_dir(motions_dir),
+                         com_reference=com_reference)
     robot = SimRobot()
     limits = engine.limits
     sc = S.get(spec.scenario)

@@ -71,3 +71,28 @@ def test_the_controller_side_never_loads_the_simulator():
             "print('pybullet' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_the_engine_takes_the_feet_reference_only_when_asked():
+    """The balancer's CoM_foot is the fused angles' unless --com-reference feet; a bad name is refused."""
+    from getup_core.messages import SensorFrame
+    from services.engine_setup import load_engine
+    from getup_core.joints import N_MOTORS
+
+    assert load_engine().cfg.com_reference == "fused"
+    assert load_engine(com_reference="feet").cfg.com_reference == "feet"
+    with pytest.raises(ValueError, match="--com-reference"):
+        load_engine(com_reference="imu")
+    body = BodyModel.from_figures(F.figures())
+    q = np.zeros(N_MOTORS)
+    tilted = dict(frame=0, time=0.0, q=q, q_request=q, stiffness=np.ones(N_MOTORS), torque=np.zeros(N_MOTORS),
+                  temperature=np.full(N_MOTORS, 30.0), gyro=np.zeros(3), accel=np.array([0.0, 0.0, 9.81]),
+                  torso_pitch=np.radians(5.0), torso_roll=0.0, fsr_left=np.full(4, 6.0), fsr_right=np.full(4, 6.0))
+    f = SensorFrame(**tilted)
+    from getup_core.kinematics import feet_reference_com_foot
+    cf, used = feet_reference_com_foot(body, f.q, f.torso_pitch, f.torso_roll, 48.0)
+    assert used  # loaded, both soles on one plane: the fused 5 deg tilt does not enter
+    assert np.allclose(cf, com_foot(*body.com_and_soles(q), np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0])))
+    assert not np.allclose(cf, measured_com_foot(body, q, f.torso_pitch, f.torso_roll), atol=5.0)
+    unloaded, used = feet_reference_com_foot(body, q, f.torso_pitch, f.torso_roll, 1.0)
+    assert not used and np.allclose(unloaded, measured_com_foot(body, q, f.torso_pitch, f.torso_roll))
