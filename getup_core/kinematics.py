@@ -207,22 +207,28 @@ def measured_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float
 
 
 FEET_LOADED_N = 3.0  # both feet's FSRs together: the soles carry weight
-FEET_COPLANAR_DEG = 5.0  # the two sole normals within this: both soles flat on one plane
+FEET_COPLANAR_DEG = 5.0  # the two sole normals within this: both soles parallel ...
+FEET_PLANE_M = 0.01  # ... and all eight corners this close to one plane: both soles on it
 
 
 def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float,
                             fsr_total: float) -> tuple[np.ndarray, bool]:
     """CoM_foot [mm] with the soles as the reference of "up" where they can be: (estimate, used).
 
-    When the feet carry weight and their two sole normals agree (both soles flat on one plane),
-    that plane is the floor, and the CoM projected along its normal needs no torso orientation at
+    When the feet carry weight, their two sole normals agree and all eight sole corners lie in one
+    plane (a foot tucked under the seat can be parallel to the other sole, higher up), that plane
+    is the floor, and the CoM projected along its normal needs no torso orientation at
     all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere (sitting,
     a foot lifted or on its edge) the fused angles give up. The floor normal is gravity's only on
-    level ground (off by the CoM height times tan(slope)). Not the engine's estimate: the motions'
-    hand-set balancer setpoints were tuned with the fused estimate and its bias, and with this one
-    hot robots tip back (docs/methods.md, "CoM_foot"); `nao-getup bench kinematics` reports it.
+    level ground (off by the CoM height times tan(slope)). Not the engine's default (the motions
+    were tuned with the fused estimate; `com_reference="feet"` selects it): docs/methods.md,
+    "CoM_foot". `nao-getup bench kinematics` reports it.
     """
     com, corners, (nl, nr) = model.com_soles_normals(q)
     flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))
+    if flat:  # parallel is not enough: one plane (a foot tucked under can be parallel, higher up)
+        n = (nl + nr) / math.sqrt(float((nl + nr) @ (nl + nr)))
+        h = corners @ n
+        flat = float(h.max() - h.min()) <= FEET_PLANE_M
     up = nl + nr if flat else up_from_angles(pitch, roll)
     return com_foot(com, corners, up, np.array([1.0, 0.0, 0.0])), flat

@@ -96,3 +96,8 @@ def test_the_engine_takes_the_feet_reference_only_when_asked():
     assert not np.allclose(cf, measured_com_foot(body, q, f.torso_pitch, f.torso_roll), atol=5.0)
     unloaded, used = feet_reference_com_foot(body, q, f.torso_pitch, f.torso_roll, 1.0)
     assert not used and np.allclose(unloaded, measured_com_foot(body, q, f.torso_pitch, f.torso_roll))
+    # A foot lifted parallel to the other (as one tucked under the seat): not one plane, fused angles.
+    lifted = q.copy()
+    lifted[INDEX["LHipPitch"]], lifted[INDEX["LKneePitch"]], lifted[INDEX["LAnklePitch"]] = np.radians([-30.0, 60.0, -30.0])
+    cf2, used2 = feet_reference_com_foot(body, lifted, f.torso_pitch, f.torso_roll, 48.0)
+    assert not used2 and np.allclose(cf2, measured_com_foot(body, lifted, f.torso_pitch, f.torso_roll))
