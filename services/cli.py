@@ -327,7 +327,7 @@ def cmd_table(args) -> int:
                 raise UsageError(str(e)) from None
             return 0
         _motions_ok()
-        print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out), end="")
+        print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out, args.com_reference), end="")
         return 0
     if args.trials is None:
         args.trials = 50
@@ -524,6 +524,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenarios", default=None, help="comma-separated subset")
     p.add_argument("--ablate", action="append", default=[], help="balancer,compensation,conditions (any subset)")
     p.add_argument("--out", default="results")
+    p.add_argument("--com-reference", default="fused", choices=["fused", "feet"],
+                   help="(preset) the balancer's CoM_foot estimate for every row (see evaluate)")
     _solver_arg(p)
     p.set_defaults(fn=cmd_table)
 

@@ -186,9 +186,10 @@ def render_preset(name: str, out: str = "results") -> str:
 
 
 def preset_table(name: str, trials: int | None = None, seed: int | None = None, workers: int = 2,
-                 out: str = "results") -> str:
+                 out: str = "results", com_reference: str = "fused") -> str:
     """Run every row of a preset (seeds seed..seed+trials-1 for each row: the same robots in every
-    row) and return the markdown table; the campaigns go to out/<name>/<row>.json."""
+    row) and return the markdown table; the campaigns go to out/<name>/<row>.json.
+    com_reference: the balancer's CoM_foot estimate for every row (EngineConfig.com_reference)."""
     rows = PRESETS[name]
     d_trials, d_seed = PRESET_DEFAULTS[name]
     trials, seed = trials or d_trials, d_seed if seed is None else seed
@@ -197,9 +198,10 @@ def preset_table(name: str, trials: int | None = None, seed: int | None = None, 
     lines = [PRESET_HEADER, PRESET_RULE]
     for row in rows:
         n = row.trials if row.trials and trials == d_trials else trials
-        r = evaluate(row.spec(seed), n, workers=workers, ablate=row.ablate)
+        r = evaluate(row.spec(seed), n, workers=workers, ablate=row.ablate, com_reference=com_reference)
         (folder / f"{row.tag}.json").write_text(json.dumps(r, indent=1) + "\n")
         lines.append(preset_row(row, r))
     text = "\n".join(lines) + "\n"
-    (folder / "table.md").write_text(f"`nao-getup table --preset {name} --trials {trials} --seed {seed}`\n\n" + text)
+    ref = "" if com_reference == "fused" else f" --com-reference {com_reference}"
+    (folder / "table.md").write_text(f"`nao-getup table --preset {name} --trials {trials} --seed {seed}{ref}`\n\n" + text)
     return text
