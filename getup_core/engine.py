@@ -56,6 +56,9 @@ _LHIP = INDEX["LHipPitch"]
 HISTORY = 12  # frames of requests kept for joint errors
 
 
+COM_REFERENCES = ("fused", "feet")  # EngineConfig.com_reference
+
+
 @dataclass(frozen=True)
 class EngineConfig:
     abort: AbortConfig = field(default_factory=AbortConfig)
@@ -369,16 +372,19 @@ class GetUpEngine:
         if bal is None:
             self.com_foot = None
             return self.balancer.idle()
-        if self.cfg.com_reference == "feet":
-            cf, _ = feet_reference_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll,
-                                            float(frame.fsr_left.sum() + frame.fsr_right.sum()))
-        else:
-            cf = measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
+        cf = self.estimate_com_foot(frame)
         self.com_foot = cf
         if p.sp_prev is None:
             p.sp_prev = cf.copy()
         sp = p.sp_prev + (p.sp_end - p.sp_prev) * p.fraction()  # sp_end: current()'s, set when it started
         return self.balancer.step(bal, sp, cf)
+
+    def estimate_com_foot(self, frame: SensorFrame) -> np.ndarray:
+        """CoM_foot [mm] as the balancer sees it, by the configured estimate (`com_reference`)."""
+        if self.cfg.com_reference == "feet":
+            return feet_reference_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll,
+                                           float(frame.fsr_left.sum() + frame.fsr_right.sum()))[0]
+        return measured_com_foot(self.body, frame.q, frame.torso_pitch, frame.torso_roll)
 
     def _stand_request(self, frame: SensorFrame) -> tuple[np.ndarray, np.ndarray]:
         if self.player is not None and not self.player.done:

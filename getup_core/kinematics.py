@@ -226,9 +226,10 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     """
     com, corners, (nl, nr) = model.com_soles_normals(q)
     flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))
+    up = nl + nr
     if flat:  # parallel is not enough: one plane (a foot tucked under can be parallel, higher up)
-        n = (nl + nr) / math.sqrt(float((nl + nr) @ (nl + nr)))
-        h = corners @ n
+        h = corners @ (up / math.sqrt(float(up @ up)))
         flat = float(h.max() - h.min()) <= FEET_PLANE_M
-    up = nl + nr if flat else up_from_angles(pitch, roll)
+    if not flat:
+        up = up_from_angles(pitch, roll)
     return com_foot(com, corners, up, np.array([1.0, 0.0, 0.0])), flat

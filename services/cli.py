@@ -483,6 +483,8 @@ def run_service(name: str, argv: list[str]) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from getup_core.engine import COM_REFERENCES
+
     ap = argparse.ArgumentParser(prog="nao-getup", description="NAO V5 get-up: simulator, controller, evaluation")
     sub = ap.add_subparsers(dest="cmd", required=True)
 
@@ -509,7 +511,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
     p.add_argument("--motions", default=None, metavar="DIR",
                    help="a variant motion set (a copy of motions/ with a change under study) instead of motions/")
-    p.add_argument("--com-reference", default="fused", choices=["fused", "feet"],
+    p.add_argument("--com-reference", default="fused", choices=COM_REFERENCES,
                    help="the balancer's CoM_foot: the fused IMU angles (default, what the motions are tuned with) "
                         "or the soles where both lie flat (measured, docs/methods.md)")
     p.set_defaults(fn=cmd_evaluate)
@@ -524,7 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenarios", default=None, help="comma-separated subset")
     p.add_argument("--ablate", action="append", default=[], help="balancer,compensation,conditions (any subset)")
     p.add_argument("--out", default="results")
-    p.add_argument("--com-reference", default="fused", choices=["fused", "feet"],
+    p.add_argument("--com-reference", default="fused", choices=COM_REFERENCES,
                    help="(preset) the balancer's CoM_foot estimate for every row (see evaluate)")
     _solver_arg(p)
     p.set_defaults(fn=cmd_table)

@@ -2,7 +2,7 @@
 robot's figures, with any ablation. Imports no simulator, so the controller service can use it."""
 from __future__ import annotations
 
-from getup_core.engine import EngineConfig, GetUpEngine
+from getup_core.engine import COM_REFERENCES, EngineConfig, GetUpEngine
 from getup_core.keyframes import Motion, without_conditions
 from getup_core.kinematics import ArmGeometry, BodyModel
 
@@ -10,7 +10,6 @@ from . import figures as F
 from . import motion_loader
 
 ABLATIONS = ("balancer", "compensation", "conditions")
-COM_REFERENCES = ("fused", "feet")  # EngineConfig.com_reference
 
 
 def check_ablate(ablate) -> tuple[str, ...]:

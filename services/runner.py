@@ -14,7 +14,6 @@ from getup_core.compensation import lag
 from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
 from getup_core.judging import Judge, JudgeConfig
-from getup_core.kinematics import measured_com_foot
 
 from .sim import scenarios as S
 from .engine_setup import ABLATIONS, load_engine  # noqa: F401  (re-exported)
@@ -129,8 +128,7 @@ def _record(trace: Trace, sim, frame, gt, status, engine) -> None:
     trace.motion.append(status.motion)
     trace.keyframe_name.append(status.keyframe_name)
     trace.attempt.append(status.attempt)
-    body = engine.body
-    trace.com_foot.append(tuple(float(v) for v in measured_com_foot(body, frame.q, frame.torso_pitch, frame.torso_roll)))
+    trace.com_foot.append(tuple(float(v) for v in engine.estimate_com_foot(frame)))  # the balancer's estimate
     trace.com_foot_true.append(tuple(float(v) for v in sim.true_com_foot()))
     trace.setpoint.append(tuple(float(v) for v in engine.balancer.setpoint))
     trace.balance_out.append(status.balance_out)
