@@ -56,7 +56,8 @@ _LHIP = INDEX["LHipPitch"]
 HISTORY = 12  # frames of requests kept for joint errors
 
 
-COM_REFERENCES = ("fused", "feet")  # EngineConfig.com_reference
+COM_REFERENCES = ("feet", "fused")  # EngineConfig.com_reference
+DEFAULT_COM_REFERENCE = "feet"
 
 
 @dataclass(frozen=True)
@@ -77,9 +78,9 @@ class EngineConfig:
     aborts: bool = True  # False: bounds are checked and reported (`crossing`) but never abort (bound studies)
     balancer: bool = True  # the CoM_foot PID (needs a BodyModel); False = ablated
     compensation: bool = True  # joint compensation; False = ablated
-    # the balancer's CoM_foot: "fused" (the frame's fused angles, what the motions were tuned with)
-    # or "feet" (the soles as the reference of up where they lie flat; measured, docs/methods.md)
-    com_reference: str = "fused"
+    # the balancer's CoM_foot: "feet" (the soles are the reference of up where both lie flat in one
+    # plane, else the fused angles; measured, docs/methods.md) or "fused" (the fused angles always)
+    com_reference: str = DEFAULT_COM_REFERENCE
     balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
 
 

@@ -220,8 +220,8 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     is the floor, and the CoM projected along its normal needs no torso orientation at
     all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere (sitting,
     a foot lifted or on its edge) the fused angles give up. The floor normal is gravity's only on
-    level ground (off by the CoM height times tan(slope)). Not the engine's default (the motions
-    were tuned with the fused estimate; `com_reference="feet"` selects it): docs/methods.md,
+    level ground (off by the CoM height times tan(slope)). The engine's default
+    (`EngineConfig.com_reference`; "fused" selects `measured_com_foot` always): docs/methods.md,
     "CoM_foot". `nao-getup bench kinematics` reports it.
     """
     com, corners, (nl, nr) = model.com_soles_normals(q)

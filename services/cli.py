@@ -483,7 +483,7 @@ def run_service(name: str, argv: list[str]) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from getup_core.engine import COM_REFERENCES
+    from getup_core.engine import COM_REFERENCES, DEFAULT_COM_REFERENCE
 
     ap = argparse.ArgumentParser(prog="nao-getup", description="NAO V5 get-up: simulator, controller, evaluation")
     sub = ap.add_subparsers(dest="cmd", required=True)
@@ -511,9 +511,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
     p.add_argument("--motions", default=None, metavar="DIR",
                    help="a variant motion set (a copy of motions/ with a change under study) instead of motions/")
-    p.add_argument("--com-reference", default="fused", choices=COM_REFERENCES,
-                   help="the balancer's CoM_foot: the fused IMU angles (default, what the motions are tuned with) "
-                        "or the soles where both lie flat (measured, docs/methods.md)")
+    p.add_argument("--com-reference", default=DEFAULT_COM_REFERENCE, choices=COM_REFERENCES,
+                   help="the balancer's CoM_foot: the soles as the reference of up where both lie flat in one plane, else the fused IMU angles (feet, the default), or the fused angles always (fused); docs/methods.md")
     p.set_defaults(fn=cmd_evaluate)
 
     p = sub.add_parser("table", help="campaigns as a table: all get-up scenarios on one profile, or a preset")
@@ -526,7 +525,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenarios", default=None, help="comma-separated subset")
     p.add_argument("--ablate", action="append", default=[], help="balancer,compensation,conditions (any subset)")
     p.add_argument("--out", default="results")
-    p.add_argument("--com-reference", default="fused", choices=COM_REFERENCES,
+    p.add_argument("--com-reference", default=DEFAULT_COM_REFERENCE, choices=COM_REFERENCES,
                    help="(preset) the balancer's CoM_foot estimate for every row (see evaluate)")
     _solver_arg(p)
     p.set_defaults(fn=cmd_table)

@@ -2,7 +2,7 @@
 robot's figures, with any ablation. Imports no simulator, so the controller service can use it."""
 from __future__ import annotations
 
-from getup_core.engine import COM_REFERENCES, EngineConfig, GetUpEngine
+from getup_core.engine import COM_REFERENCES, DEFAULT_COM_REFERENCE, EngineConfig, GetUpEngine
 from getup_core.keyframes import Motion, without_conditions
 from getup_core.kinematics import ArmGeometry, BodyModel
 
@@ -20,7 +20,7 @@ def check_ablate(ablate) -> tuple[str, ...]:
 
 
 def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None, aborts: bool = True,
-                motions: dict[str, Motion] | None = None, com_reference: str = "fused") -> GetUpEngine:
+                motions: dict[str, Motion] | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> GetUpEngine:
     motions = motion_loader.load_dir() if motions is None else motions
     check_ablate(ablate)
     if com_reference not in COM_REFERENCES:

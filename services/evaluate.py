@@ -16,6 +16,8 @@ from collections import Counter
 
 import numpy as np
 
+from getup_core.engine import DEFAULT_COM_REFERENCE
+
 from .runner import run_trial
 from .sim.factory import TrialSpec
 
@@ -73,7 +75,7 @@ def summarize(results: list[dict]) -> dict:
 
 
 def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True,
-             motions_dir: str | None = None, com_reference: str = "fused") -> dict:
+             motions_dir: str | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> dict:
     """motions_dir: run a variant motion set instead of motions/ (recorded in the summary).
     com_reference: the balancer's CoM_foot estimate, another than "fused" recorded in the summary."""
     from tqdm import tqdm
@@ -90,7 +92,6 @@ def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, 
                 results.append(r)
     results.sort(key=lambda r: r["seed"])
     extra = {} if motions_dir is None else {"motions_dir": str(motions_dir)}
-    if com_reference != "fused":
-        extra["com_reference"] = com_reference
+    extra["com_reference"] = com_reference
     return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "ablate": list(ablate), **extra,
             **summarize(results), "results": results}

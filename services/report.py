@@ -7,6 +7,8 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
+from getup_core.engine import DEFAULT_COM_REFERENCE
+
 from .evaluate import evaluate
 from .sim.factory import TrialSpec
 
@@ -186,7 +188,7 @@ def render_preset(name: str, out: str = "results") -> str:
 
 
 def preset_table(name: str, trials: int | None = None, seed: int | None = None, workers: int = 2,
-                 out: str = "results", com_reference: str = "fused") -> str:
+                 out: str = "results", com_reference: str = DEFAULT_COM_REFERENCE) -> str:
     """Run every row of a preset (seeds seed..seed+trials-1 for each row: the same robots in every
     row) and return the markdown table; the campaigns go to out/<name>/<row>.json.
     com_reference: the balancer's CoM_foot estimate for every row (EngineConfig.com_reference)."""
@@ -202,6 +204,6 @@ def preset_table(name: str, trials: int | None = None, seed: int | None = None, 
         (folder / f"{row.tag}.json").write_text(json.dumps(r, indent=1) + "\n")
         lines.append(preset_row(row, r))
     text = "\n".join(lines) + "\n"
-    ref = "" if com_reference == "fused" else f" --com-reference {com_reference}"
+    ref = "" if com_reference == DEFAULT_COM_REFERENCE else f" --com-reference {com_reference}"
     (folder / "table.md").write_text(f"`nao-getup table --preset {name} --trials {trials} --seed {seed}{ref}`\n\n" + text)
     return text

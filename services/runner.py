@@ -11,6 +11,7 @@ import math
 from pathlib import Path
 
 from getup_core.compensation import lag
+from getup_core.engine import DEFAULT_COM_REFERENCE
 from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
 from getup_core.judging import Judge, JudgeConfig
@@ -42,7 +43,7 @@ def _failure_class(gt, status) -> str:
 
 def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
               snapshots: str | None = None, max_seconds: float = MAX_SECONDS, first_motion: str | None = None,
-              aborts: bool = True, motions_dir: str | None = None, com_reference: str = "fused") -> dict:
+              aborts: bool = True, motions_dir: str | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> dict:
     """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py).
     motions_dir: another motion set than motions/ (a variant under study: `evaluate --motions`).
     com_reference: the balancer's CoM_foot estimate (EngineConfig.com_reference)."""

@@ -73,14 +73,14 @@ def test_the_controller_side_never_loads_the_simulator():
     assert out.stdout.strip() == "False"
 
 
-def test_the_engine_takes_the_feet_reference_only_when_asked():
-    """The balancer's CoM_foot is the fused angles' unless --com-reference feet; a bad name is refused."""
+def test_the_engine_takes_the_feet_reference_by_default():
+    """The balancer's CoM_foot is the feet reference unless --com-reference fused; a bad name is refused."""
     from getup_core.messages import SensorFrame
     from services.engine_setup import load_engine
     from getup_core.joints import N_MOTORS
 
-    assert load_engine().cfg.com_reference == "fused"
-    assert load_engine(com_reference="feet").cfg.com_reference == "feet"
+    assert load_engine().cfg.com_reference == "feet"
+    assert load_engine(com_reference="fused").cfg.com_reference == "fused"
     with pytest.raises(ValueError, match="--com-reference"):
         load_engine(com_reference="imu")
     body = BodyModel.from_figures(F.figures())
