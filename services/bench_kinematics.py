@@ -3,12 +3,12 @@
 Along recorded get-ups (front and back, profile none), every frame on which both soles are flat on
 the ground (all eight corners within the support band of the lowest, so both estimates span the
 same support rectangle) compares getup_core.kinematics' CoM_foot with the truth computed from Bullet's link poses
-(Simulator.true_com_foot, the same definition). Two estimates are reported:
-- `fused`: measured joint angles and the frame's fused torso angles (what the engine uses);
+(Simulator.true_com_foot, the same definition). Three estimates are reported:
+- `fused`: measured joint angles and the frame's fused torso angles (`--com-reference fused`);
 - `true_orientation`: measured joint angles and the simulator's true torso orientation, which
   isolates the kinematics (link figures, joint readings) from the IMU's tilt error;
-- `feet_reference`: the soles as the reference of up where both are loaded and coplanar, else the
-  fused angles (getup_core.kinematics.feet_reference_com_foot; tried in the engine, taken out).
+- `feet_reference`: the soles as the reference of up where both are loaded and in one plane, else
+  the fused angles (getup_core.kinematics.feet_reference_com_foot; the engine's default).
 Frames count as "on the ground" with all eight sole corners within `band` [m] of the lowest: the
 support band (30 mm) and a flat-soles band (5 mm).
 """

@@ -50,7 +50,8 @@ def test_com_foot_is_frame_independent_and_follows_a_lifted_foot():
 
 def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
     """Both soles on the ground: with the true torso orientation the kinematics is within 3 mm of
-    Bullet's truth; with the IMU's fused angles the tilt error adds to it (bench kinematics)."""
+    Bullet's truth; with the IMU's fused angles the tilt error adds to it, which the engine's feet
+    reference removes where the soles lie flat (bench kinematics)."""
     from services.bench_kinematics import com_foot_errors
 
     e = com_foot_errors("front", seed=0)
@@ -63,6 +64,8 @@ def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
     flat = e["spread"] <= 0.005
     assert flat.sum() > 200
     assert float(np.median(e["feet_reference"][flat])) <= 1.5 < float(np.median(e["fused"][flat]))
+    # The engine's estimate (the feet reference) within 3 mm on nearly every flat-soles frame.
+    assert float(np.mean(e["feet_reference"][flat] <= 3.0)) >= 0.95
 
 
 def test_the_controller_side_never_loads_the_simulator():
