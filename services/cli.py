@@ -43,7 +43,7 @@ def _solver_arg(ap: argparse.ArgumentParser) -> None:
                          "to check that an outcome does not depend on it")
 
 
-PHYSICS_STEPS = (0.001, 0.002, 0.0025, 0.005, 0.01)
+PHYSICS_STEPS = (0.001, 0.00125, 0.002, 0.0025, 0.005, 0.01)
 
 
 def _physics_step(value: float | None) -> float | None:
