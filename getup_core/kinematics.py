@@ -209,6 +209,7 @@ def measured_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float
 FEET_LOADED_N = 3.0  # both feet's FSRs together: the soles carry weight
 FEET_COPLANAR_DEG = 5.0  # the two sole normals within this: both soles parallel ...
 FEET_PLANE_M = 0.01  # ... and all eight corners this close to one plane: both soles on it
+_COS_COPLANAR = math.cos(math.radians(FEET_COPLANAR_DEG))
 
 
 def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float,
@@ -225,7 +226,7 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     "CoM_foot". `nao-getup bench kinematics` reports it.
     """
     com, corners, (nl, nr) = model.com_soles_normals(q)
-    flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG))
+    flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > _COS_COPLANAR
     up = nl + nr
     if flat:  # parallel is not enough: one plane (a foot tucked under can be parallel, higher up)
         h = corners @ (up / math.sqrt(float(up @ up)))

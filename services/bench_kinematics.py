@@ -1,6 +1,6 @@
 """`nao-getup bench kinematics`: the controller's CoM_foot against the simulator's ground truth.
 
-Along recorded get-ups (front and back, profile none), every frame on which both soles are flat on
+Along recorded get-ups (front and back; profiles none, lab and demo), every frame on which both soles are flat on
 the ground (all eight corners within the support band of the lowest, so both estimates span the
 same support rectangle) compares getup_core.kinematics' CoM_foot with the truth computed from Bullet's link poses
 (Simulator.true_com_foot, the same definition). Three estimates are reported:

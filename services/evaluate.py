@@ -77,7 +77,7 @@ def summarize(results: list[dict]) -> dict:
 def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True,
              motions_dir: str | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> dict:
     """motions_dir: run a variant motion set instead of motions/ (recorded in the summary).
-    com_reference: the balancer's CoM_foot estimate, another than "fused" recorded in the summary."""
+    com_reference: the balancer's CoM_foot estimate (EngineConfig.com_reference), recorded in the summary."""
     from tqdm import tqdm
 
     jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate, motions_dir, com_reference) for i in range(trials)]
