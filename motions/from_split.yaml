@@ -2,34 +2,43 @@ name: from_split
 source: B-Human coderelease2019 getUpEngine.cfg mofs.fromSplit
 stiffness: {head: 0.3, left_arm: 0.4, right_arm: 0.4, left_leg: 1.0, right_leg: 1.0}
 keyframes:
-- name: HalfSplitt_0
-  duration: 0.4
-  head: [0.0, 29.5]
-  left_arm: [115.8, -7.6, -84.6, -15.9, -90.0, 0.0]
-  right_arm: [119.5, -39.7, 99.4, 8.2, 90.0, 0.0]
-  left_leg: [-65.5, 11.6, -35.0, 121.04, -30.1, -10.0]
-  right_leg: [null, -30.0, -88.0, 48.7, 52.8, 0.0]
-  abort:
-    pitch: [-30.0, 50.0]
-    roll: [-70.0, 70.0]
-  balance:
-    setpoint_mm: [-20.0, 3.5]
-    pitch:
-      p: 2.0
-      p_boost_max: 5.0
-      d: 0.5
-      d_boost_max: 0.0
-      positive: [30.0, 4.0, 5.0]
-      negative: [-50.0, 4.0, 1.0]
-      joints: {LAnklePitch: 1.0}
-    roll:
-      p: 1.0
-      p_boost_max: 0.0
-      d: 0.5
-      d_boost_max: 0.5
-      positive: [30.0, 2.0, 1.0]
-      negative: [-30.0, 2.0, 1.0]
-      joints: {}
+# FromSplit can start with the trunk still leaning back (downhill, a weak sit-up: the back
+# motion's ArmPush ran out of time). Rising at the usual pace then adds backward momentum and
+# the robot tips back; rising in twice the time keeps the centre of mass over the feet.
+- if: {var: torso_pitch, max: -12.0}
+  then:
+  - &halfsplitt_0
+    name: HalfSplitt_0
+    duration: 0.8
+    head: [0.0, 29.5]
+    left_arm: [115.8, -7.6, -84.6, -15.9, -90.0, 0.0]
+    right_arm: [119.5, -39.7, 99.4, 8.2, 90.0, 0.0]
+    left_leg: [-65.5, 11.6, -35.0, 121.04, -30.1, -10.0]
+    right_leg: [null, -30.0, -88.0, 48.7, 52.8, 0.0]
+    abort:
+      pitch: [-30.0, 50.0]
+      roll: [-70.0, 70.0]
+    balance:
+      setpoint_mm: [-20.0, 3.5]
+      pitch:
+        p: 2.0
+        p_boost_max: 5.0
+        d: 0.5
+        d_boost_max: 0.0
+        positive: [30.0, 4.0, 5.0]
+        negative: [-50.0, 4.0, 1.0]
+        joints: {LAnklePitch: 1.0}
+      roll:
+        p: 1.0
+        p_boost_max: 0.0
+        d: 0.5
+        d_boost_max: 0.5
+        positive: [30.0, 2.0, 1.0]
+        negative: [-30.0, 2.0, 1.0]
+        joints: {}
+  else:
+  - <<: *halfsplitt_0
+    duration: 0.4
 - name: HalfSplitt_1
   duration: 0.017
   head: [0.0, 29.5]
