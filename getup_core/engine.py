@@ -84,6 +84,27 @@ class EngineConfig:
     balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
 
 
+# The engine's plausibility bounds on a frame (wider than a NAO moves, narrower than what
+# messages.SensorFrame accepts at all): joint angles, gyro [rad/s], accel [m/s^2], FSRs [N].
+_FRAME_BOUNDS = {"q": (N_MOTORS, math.pi), "gyro": (3, 40.0), "accel": (3, 60.0),
+                 "fsr_left": (4, (-1.0, 100.0)), "fsr_right": (4, (-1.0, 100.0))}  # (size, bound)
+
+
+def _bounds(i: int) -> np.ndarray:
+    """The lower (i=0) or upper (i=1) bounds of the concatenated frame vectors."""
+    return np.concatenate([np.full(n, ((-b, b) if isinstance(b, float) else b)[i])
+                           for n, b in _FRAME_BOUNDS.values()])
+
+
+_FRAME_LO, _FRAME_HI = _bounds(0), _bounds(1)
+
+
+def _finite(x: np.ndarray) -> np.ndarray:
+    """x with NaN and infinities replaced as np.nan_to_num does; the check alone when all is
+    finite (nan_to_num's own cost, about 10 us, is a large share of a controller step)."""
+    return x if np.isfinite(x).all() else np.nan_to_num(x)
+
+
 def _describe(c: C.Condition) -> str:
     if isinstance(c, C.All):
         return " and ".join(_describe(x) for x in c.items)
@@ -410,10 +431,30 @@ class GetUpEngine:
 
     @staticmethod
     def check_frame(frame: SensorFrame) -> str | None:
-        """Why a frame is unusable, or None. Values a real NAO cannot report count as errors."""
+        """Why a frame is unusable, or None. Values a real NAO cannot report count as errors.
+
+        The common case (a good frame) is one concatenation and one bounds test: NaN fails every
+        comparison, so `lo <= v <= hi` also rejects non-finite values. Only a bad frame takes the
+        slow path that names what is wrong (numpy's per-call cost on small arrays, not the
+        arithmetic, is what a controller step pays for)."""
+        try:
+            v = np.concatenate((frame.q, frame.gyro, frame.accel, frame.fsr_left, frame.fsr_right))
+            ok = v.shape == _FRAME_LO.shape and bool(((v >= _FRAME_LO) & (v <= _FRAME_HI)).all())
+        except (TypeError, ValueError):
+            ok = False
+        p, r = frame.torso_pitch, frame.torso_roll
+        if ok and abs(p) <= math.pi + 1e-6 and abs(r) <= math.pi / 2 + 1e-6:
+            return None
+        return GetUpEngine._frame_problem(frame)
+
+    @staticmethod
+    def _frame_problem(frame: SensorFrame) -> str | None:
+        """The first thing wrong with a frame that failed the fast test, in words."""
         vecs = {"q": frame.q, "gyro": frame.gyro, "accel": frame.accel, "fsr_left": frame.fsr_left,
                 "fsr_right": frame.fsr_right}
         for name, v in vecs.items():
+            if np.shape(v) != (_FRAME_BOUNDS[name][0],):
+                return f"{name} has shape {np.shape(v)}, expected ({_FRAME_BOUNDS[name][0]},)"
             if not np.all(np.isfinite(v)):
                 return f"{name} is not finite"
         if not (math.isfinite(frame.torso_pitch) and math.isfinite(frame.torso_roll)):
@@ -453,8 +494,8 @@ class GetUpEngine:
         for _ in range(runs):
             self.state_t += FRAME_SECONDS
             angles, stiffness = self._state_machine(frame)
-            angles = self.limits.clip(np.nan_to_num(angles))
-            stiffness = np.clip(np.nan_to_num(stiffness), 0.0, 1.0)
+            angles = self.limits.clip(_finite(angles))
+            stiffness = np.clip(_finite(stiffness), 0.0, 1.0)
             req = JointRequest(angles, stiffness, frame.frame)
             self.last = req
             self.history.append(angles.copy())

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -78,9 +79,14 @@ class BodyModel:
     feet: tuple[tuple[int, int], tuple[int, int]]  # (chain, depth) of the left and right foot links
     sole: np.ndarray  # (2, 4, 3) sole corners in the foot frames (left, right) [m]
 
-    @property
+    @cached_property
     def total_mass(self) -> float:
         return self.torso_mass + float(self.mass.sum())
+
+    @cached_property
+    def _mass_row(self) -> np.ndarray:
+        """The link masses as one (1, C*D) row: the CoM's weighted sum is then one np.dot."""
+        return np.ascontiguousarray(self.mass.reshape(1, -1))
 
     @classmethod
     def from_figures(cls, fig: dict) -> "BodyModel":
@@ -155,7 +161,7 @@ class BodyModel:
         R, p = self.frames(q)
         link = np.matmul(R, self.com)
         link += p
-        com = (self.torso_mass * self.torso_com + np.tensordot(self.mass, link[..., 0], 2)) / self.total_mass
+        com = (self.torso_mass * self.torso_com + np.dot(self._mass_row, link.reshape(-1, 3))[0]) / self.total_mass
         (lc, ld), (rc, rd) = self.feet
         corners = np.empty((8, 3))
         np.matmul(self.sole[0], R[lc, ld].T, out=corners[:4])
@@ -191,7 +197,7 @@ def com_foot(com: np.ndarray, corners: np.ndarray, up: np.ndarray, forward: np.n
     x = forward - float(forward @ u) * u
     x = x / math.sqrt(float(x @ x))
     y = np.array([u[1] * x[2] - u[2] * x[1], u[2] * x[0] - u[0] * x[2], u[0] * x[1] - u[1] * x[0]])
-    B = np.stack([x, y, u], axis=1)
+    B = np.array((x, y, u)).T.copy()  # C order, as np.stack gave: the same rounding in the products
     pts = corners @ B
     h = pts[:, 2]
     low = pts[h <= h.min() + tolerance]

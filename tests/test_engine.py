@@ -82,6 +82,42 @@ def test_bad_frame_is_rejected_and_the_last_request_held():
     assert st.frame_errors == 2 and np.array_equal(req.angles, good_req.angles)
 
 
+_FIELDS = {"q": N_MOTORS, "gyro": 3, "accel": 3, "fsr_left": 4, "fsr_right": 4}
+_EDGES = [b + e for b in (math.pi, -math.pi, 40.0, -40.0, 60.0, -60.0, -1.0, 100.0) for e in (-0.01, 0.0, 0.01)] + \
+    [math.nan, math.inf, -math.inf]
+
+
+def _check_both(name, i, value, pitch=None):
+    f = frame(pitch_deg=-90, feet=5)
+    getattr(f, name)[i % _FIELDS[name]] = value
+    if pitch is not None:
+        f.torso_pitch = pitch
+    fast, slow = GetUpEngine.check_frame(f), GetUpEngine._frame_problem(f)
+    assert fast == slow, (name, i, value, pitch)
+
+
+def test_the_fast_frame_check_agrees_at_every_bound():
+    """check_frame's one-comparison fast path must accept exactly what the slow path accepts."""
+    for name in _FIELDS:
+        for value in _EDGES:
+            _check_both(name, 0, value)
+    for pitch in (math.pi - 1e-3, math.pi + 1e-3, math.nan):
+        _check_both("q", 0, 0.0, pitch)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.sampled_from(sorted(_FIELDS)), st.integers(0, N_MOTORS - 1),
+       st.floats(allow_nan=True, allow_infinity=True), st.floats(-4, 4))
+def test_the_fast_frame_check_agrees_on_any_value(name, i, value, pitch):
+    _check_both(name, i, value, pitch)
+
+
+def test_a_frame_of_the_wrong_size_is_rejected_by_name():
+    f = frame(pitch_deg=-90, feet=0)
+    f.q = f.q[:-1]
+    assert GetUpEngine.check_frame(f) == f"q has shape ({N_MOTORS - 1},), expected ({N_MOTORS},)"
+
+
 def test_abort_goes_soft_with_the_head_away_and_retries():
     e = engine()
     _settle_lying(e, pitch=-90)
