@@ -83,6 +83,10 @@ class EngineConfig:
     com_reference: str = DEFAULT_COM_REFERENCE
     balancer_config: BalancerConfig = field(default_factory=BalancerConfig)
 
+    def __post_init__(self) -> None:
+        if self.com_reference not in COM_REFERENCES:  # else estimate_com_foot would fall to "fused"
+            raise ValueError(f"EngineConfig.com_reference {self.com_reference!r}: choose from {', '.join(COM_REFERENCES)}")
+
 
 # The engine's plausibility bounds on a frame (wider than a NAO moves, narrower than what
 # messages.SensorFrame accepts at all): joint angles, gyro [rad/s], accel [m/s^2], FSRs [N].

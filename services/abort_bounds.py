@@ -18,14 +18,14 @@ import dataclasses
 import multiprocessing as mp
 from collections import Counter, defaultdict
 
-from .runner import Trace, keyframe_ends, run_trial
+from .runner import EngineOptions, Trace, keyframe_ends, run_trial
 from .sim.factory import TrialSpec
 
 
 def _one(args):
-    spec, ablate = args
+    spec, options = args
     tr = Trace()
-    r = run_trial(spec, ablate=ablate, trace=tr, aborts=False)
+    r = run_trial(spec, dataclasses.replace(options, aborts=False), trace=tr)
     return r, tr
 
 
@@ -40,8 +40,9 @@ def first_attempt(result: dict, tr: Trace) -> dict | None:
             "seed": result["seed"]}
 
 
-def study(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = ()) -> dict:
-    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate) for i in range(trials)]
+def study(spec: TrialSpec, trials: int, workers: int = 2, options: EngineOptions = EngineOptions()) -> dict:
+    """The bounds' false aborts and missed falls over `trials` seeds, run with aborts off."""
+    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), options) for i in range(trials)]
     attempts = []
     ctx = mp.get_context("spawn")
     with ctx.Pool(workers) as pool:
@@ -59,7 +60,7 @@ def study(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...
                 pitch[k].append(v)
     bounds = sorted(set(false_aborts) | set(caught))
     return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "trials": trials,
-            "ablate": list(ablate), "first_attempts": len(attempts),
+            "ablate": list(options.ablate), "first_attempts": len(attempts),
             "stood": sum(a["stood"] for a in attempts), "failed": sum(not a["stood"] for a in attempts),
             "bounds": {b: {"false_aborts": false_aborts.get(b, 0), "caught": caught.get(b, 0)} for b in bounds},
             "false_aborts_total": sum(false_aborts.values()), "caught_total": sum(caught.values()),

@@ -9,6 +9,7 @@ import json
 import math
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 
@@ -186,6 +187,19 @@ def _ablate(args) -> tuple[str, ...]:
     return out
 
 
+def _options(args, **overrides):
+    """The engine options of a command line (services.engine_setup.EngineOptions), checked."""
+    from services.engine_setup import EngineOptions
+
+    kw = dict(ablate=_ablate(args), motions_dir=getattr(args, "motions", None),
+              com_reference=getattr(args, "com_reference", None) or EngineOptions.com_reference)
+    kw.update(overrides)
+    try:
+        return EngineOptions(**kw)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+
+
 def _motions_ok(directory: str | None = None) -> None:
     from getup_core.keyframes import MotionError
     from services import motion_loader
@@ -202,10 +216,11 @@ def cmd_run(args) -> int:
     from services.runner import ABLATIONS, Trace, run_trial
 
     spec = _spec(args)
-    ablate = _ablate(args)
+    options = _options(args)
+    ablate = options.ablate
     _motions_ok()
     trace = Trace() if args.plot else None
-    result = run_trial(spec, ablate=ablate, trace=trace, snapshots=args.snapshots)
+    result = run_trial(spec, options, trace=trace, snapshots=args.snapshots)
     if args.plot:
         def label(abl, r):
             first = r["attempt_outcomes"][0]["outcome"] if r["attempt_outcomes"] else "-"
@@ -213,7 +228,7 @@ def cmd_run(args) -> int:
         columns = [(trace, label(ablate, result))]
         if set(ablate) != set(ABLATIONS):  # side by side: the same robot without the methods
             off = Trace()
-            r_off = run_trial(spec, ablate=ABLATIONS, trace=off)
+            r_off = run_trial(spec, replace(options, ablate=ABLATIONS), trace=off)
             columns.append((off, label(ABLATIONS, r_off)))
         plot_traces(columns, args.plot, title=f"{spec.scenario} seed {spec.seed} ({spec.profile})")
     print(json.dumps(result, indent=2))
@@ -222,23 +237,22 @@ def cmd_run(args) -> int:
 
 
 def _campaign(args):
-    """(spec, ablate) of a many-trial command, with its --trials and --workers checked."""
+    """(spec, engine options) of a many-trial command, with its --trials and --workers checked."""
     spec = _spec(args)
-    ablate = _ablate(args)
-    _motions_ok(getattr(args, "motions", None))
+    options = _options(args)
+    _motions_ok(options.motions_dir)
     if args.trials < 1:
         raise UsageError(f"--trials {args.trials}: must be at least 1")
     if args.workers < 1:
         raise UsageError(f"--workers {args.workers}: must be at least 1")
-    return spec, ablate
+    return spec, options
 
 
 def cmd_evaluate(args) -> int:
     from services.evaluate import evaluate
 
-    spec, ablate = _campaign(args)
-    out = evaluate(spec, args.trials, workers=args.workers, ablate=ablate, motions_dir=args.motions,
-                   com_reference=args.com_reference)
+    spec, options = _campaign(args)
+    out = evaluate(spec, args.trials, workers=args.workers, options=options)
     summary = {k: v for k, v in out.items() if k != "results"}
     print(json.dumps(summary, indent=2))
     _write_json(args.json, out)
@@ -251,14 +265,15 @@ def cmd_setpoints(args) -> int:
     from services import motion_loader
     from services import setpoints as SP
 
-    spec, ablate = _campaign(args)
-    ablate = ablate or ("balancer",)
+    spec, options = _campaign(args)
+    ablate = options.ablate or ("balancer",)
+    options = replace(options, ablate=ablate)
     motions = motion_loader.load_dir()
     names = args.motion.split(",")
     for n in names:
         if n not in motions:
             raise UsageError(f"--motion {n!r}: no such motion (choose from {', '.join(sorted(motions))})")
-    ends, good = SP.collect(spec, args.trials, args.workers, ablate)
+    ends, good = SP.collect(spec, args.trials, args.workers, options)
     out = {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "trials": args.trials,
            "first_attempts_stood": good, "ablate": list(ablate), "shift_mm": args.shift_mm, "motions": {}}
     for n in names:
@@ -280,8 +295,8 @@ def cmd_bounds(args) -> int:
     """How the abort bounds separate attempts that stood from those that failed (services/abort_bounds.py)."""
     from services import abort_bounds as AB
 
-    spec, ablate = _campaign(args)
-    out = AB.study(spec, args.trials, args.workers, ablate)
+    spec, options = _campaign(args)
+    out = AB.study(spec, args.trials, args.workers, options)
     print(AB.format_table(out), end="")
     _write_json(args.json, out)
     return 0
@@ -327,7 +342,7 @@ def cmd_table(args) -> int:
                 raise UsageError(str(e)) from None
             return 0
         _motions_ok()
-        print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out, args.com_reference), end="")
+        print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out, _options(args)), end="")
         return 0
     if args.trials is None:
         args.trials = 50
@@ -342,7 +357,7 @@ def cmd_table(args) -> int:
         if s not in ALL:
             raise UsageError(f"unknown scenario {s!r}")
     _motions_ok()
-    print(table(args.trials, args.seed, args.randomize, args.workers, args.out, scen, _ablate(args),
+    print(table(args.trials, args.seed, args.randomize, args.workers, args.out, scen, _options(args),
                 _solver(args.solver), _physics_step(args.physics_step)), end="")
     return 0
 

@@ -48,14 +48,14 @@ class ControllerService:
     def __init__(self, session, robot: str, keys: Keys = Keys(), motions_dir: str | Path | None = None,
                  ablate: tuple[str, ...] = (), hold_after_s: float = 0.1, reload_s: float = 0.5) -> None:
         from . import motion_loader
-        from .engine_setup import check_ablate, load_engine
+        from .engine_setup import EngineOptions, check_ablate, load_engine
 
         self.session = session
         self.robot = check_robot(robot)
         self.keys = keys
         self.ablate = check_ablate(ablate)
         self.library = motion_loader.MotionLibrary(motions_dir or motion_loader.MOTIONS_DIR)
-        self.engine = load_engine(ablate, motions=self.library.motions)
+        self.engine = load_engine(EngineOptions(ablate=self.ablate), motions=self.library.motions)
         self.lock = threading.Lock()
         self.drops = wire.Drops(f"controller {robot}")
         self.stop = threading.Event()

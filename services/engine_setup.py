@@ -2,6 +2,8 @@
 robot's figures, with any ablation. Imports no simulator, so the controller service can use it."""
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from getup_core.engine import COM_REFERENCES, DEFAULT_COM_REFERENCE, EngineConfig, GetUpEngine
 from getup_core.keyframes import Motion, without_conditions
 from getup_core.kinematics import ArmGeometry, BodyModel
@@ -19,15 +21,42 @@ def check_ablate(ablate) -> tuple[str, ...]:
     return tuple(ablate)
 
 
-def load_engine(ablate: tuple[str, ...] = (), first_motion: str | None = None, aborts: bool = True,
-                motions: dict[str, Motion] | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> GetUpEngine:
-    motions = motion_loader.load_dir() if motions is None else motions
-    check_ablate(ablate)
-    if com_reference not in COM_REFERENCES:
-        raise ValueError(f"--com-reference {com_reference!r}: choose from {', '.join(COM_REFERENCES)}")
+@dataclass(frozen=True)
+class EngineOptions:
+    """How a run builds its engine: every knob in one value, checked once where it is made, that
+    passes unchanged from the command line through table, evaluate and run_trial to load_engine
+    (and pickles to evaluate's worker processes)."""
+
+    ablate: tuple[str, ...] = ()  # methods switched off: any of ABLATIONS
+    first_motion: str | None = None  # start with this motion instead of the selected one
+    aborts: bool = True  # False: the engine never aborts (bound studies: services/abort_bounds.py)
+    motions_dir: str | None = None  # another motion set than motions/ (a variant under study)
+    com_reference: str = DEFAULT_COM_REFERENCE  # the balancer's CoM_foot estimate (EngineConfig)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "ablate", check_ablate(self.ablate))
+        if self.com_reference not in COM_REFERENCES:
+            raise ValueError(f"--com-reference {self.com_reference!r}: choose from {', '.join(COM_REFERENCES)}")
+        if self.motions_dir is not None:
+            object.__setattr__(self, "motions_dir", str(self.motions_dir))
+
+    def summary(self) -> dict:
+        """The options a campaign's summary records (motions_dir only when it is not motions/)."""
+        out: dict = {"ablate": list(self.ablate)}
+        if self.motions_dir is not None:
+            out["motions_dir"] = self.motions_dir
+        out["com_reference"] = self.com_reference
+        return out
+
+
+def load_engine(options: EngineOptions = EngineOptions(), motions: dict[str, Motion] | None = None) -> GetUpEngine:
+    """The engine `options` describe; `motions` (already loaded) overrides options.motions_dir."""
+    if motions is None:
+        motions = motion_loader.load_dir() if options.motions_dir is None else motion_loader.load_dir(options.motions_dir)
+    ablate = options.ablate
     if "conditions" in ablate:
         motions = {k: without_conditions(m) for k, m in motions.items()}
-    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate, aborts=aborts,
-                          com_reference=com_reference)
+    config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate,
+                          aborts=options.aborts, com_reference=options.com_reference)
     return GetUpEngine(motions, motion_loader.limits(), config, ArmGeometry.from_figures(F.figures()),
-                       first_motion=first_motion, body=BodyModel.from_figures(F.figures()))
+                       first_motion=options.first_motion, body=BodyModel.from_figures(F.figures()))

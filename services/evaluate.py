@@ -16,7 +16,7 @@ from collections import Counter
 
 import numpy as np
 
-from getup_core.engine import DEFAULT_COM_REFERENCE
+from .engine_setup import EngineOptions
 
 from .runner import run_trial
 from .sim.factory import TrialSpec
@@ -34,8 +34,8 @@ def wilson(successes: int, n: int, z: float = 1.96) -> list[float]:
 
 
 def _one(args):
-    spec, ablate, motions_dir, com_reference = args
-    return run_trial(spec, ablate=ablate, motions_dir=motions_dir, com_reference=com_reference)
+    spec, options = args
+    return run_trial(spec, options)
 
 
 def _pct(xs, ps):
@@ -74,13 +74,13 @@ def summarize(results: list[dict]) -> dict:
     return out
 
 
-def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = (), progress: bool = True,
-             motions_dir: str | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> dict:
-    """motions_dir: run a variant motion set instead of motions/ (recorded in the summary).
-    com_reference: the balancer's CoM_foot estimate (EngineConfig.com_reference), recorded in the summary."""
+def evaluate(spec: TrialSpec, trials: int, workers: int = 2, options: EngineOptions = EngineOptions(),
+             progress: bool = True) -> dict:
+    """`trials` seeds from spec.seed with the engine `options` describe (recorded in the summary:
+    the ablations, the CoM_foot reference and a variant motion set)."""
     from tqdm import tqdm
 
-    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate, motions_dir, com_reference) for i in range(trials)]
+    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), options) for i in range(trials)]
     results = []
     if workers <= 1:
         it = map(_one, jobs)
@@ -91,7 +91,5 @@ def evaluate(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, 
             for r in tqdm(pool.imap(_one, jobs), total=trials, desc=spec.scenario, disable=not progress):
                 results.append(r)
     results.sort(key=lambda r: r["seed"])
-    extra = {} if motions_dir is None else {"motions_dir": str(motions_dir)}
-    extra["com_reference"] = com_reference
-    return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, "ablate": list(ablate), **extra,
+    return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, **options.summary(),
             **summarize(results), "results": results}

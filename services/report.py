@@ -4,11 +4,12 @@ is validated against; `--preset numerics`: the calibration at other numerics).""
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from getup_core.engine import DEFAULT_COM_REFERENCE
 
+from .engine_setup import EngineOptions
 from .evaluate import evaluate
 from .sim.factory import TrialSpec
 
@@ -41,13 +42,14 @@ def row(label: str, r: dict) -> str:
 
 
 def table(trials: int = 50, seed: int = 1000, profile: str = "none", workers: int = 2, out: str = "results",
-          scenarios=SCENARIOS, ablate: tuple[str, ...] = (), solver: tuple[int, int | None] | None = None,
-          physics_step: float | None = None) -> str:
+          scenarios=SCENARIOS, options: EngineOptions = EngineOptions(),
+          solver: tuple[int, int | None] | None = None, physics_step: float | None = None) -> str:
     rows = [HEADER, RULE]
+    ablate = options.ablate
     Path(out).mkdir(parents=True, exist_ok=True)
     for sc in scenarios:
         r = evaluate(TrialSpec(scenario=sc, seed=seed, profile=profile, solver=solver, physics_step=physics_step),
-                     trials, workers=workers, ablate=ablate)
+                     trials, workers=workers, options=options)
         tag = (profile + ("-ablate-" + "-".join(ablate) if ablate else "")
                + (f"-solver-{solver[0]}x{solver[1] or 'adaptive'}" if solver else "")
                + (f"-step-{physics_step * 1000:g}ms" if physics_step else ""))
@@ -188,10 +190,10 @@ def render_preset(name: str, out: str = "results") -> str:
 
 
 def preset_table(name: str, trials: int | None = None, seed: int | None = None, workers: int = 2,
-                 out: str = "results", com_reference: str = DEFAULT_COM_REFERENCE) -> str:
+                 out: str = "results", options: EngineOptions = EngineOptions()) -> str:
     """Run every row of a preset (seeds seed..seed+trials-1 for each row: the same robots in every
     row) and return the markdown table; the campaigns go to out/<name>/<row>.json.
-    com_reference: the balancer's CoM_foot estimate for every row (EngineConfig.com_reference)."""
+    options: the engine for every row (each row sets its own ablations)."""
     rows = PRESETS[name]
     d_trials, d_seed = PRESET_DEFAULTS[name]
     trials, seed = trials or d_trials, d_seed if seed is None else seed
@@ -200,10 +202,10 @@ def preset_table(name: str, trials: int | None = None, seed: int | None = None, 
     lines = [PRESET_HEADER, PRESET_RULE]
     for row in rows:
         n = row.trials if row.trials and trials == d_trials else trials
-        r = evaluate(row.spec(seed), n, workers=workers, ablate=row.ablate, com_reference=com_reference)
+        r = evaluate(row.spec(seed), n, workers=workers, options=replace(options, ablate=row.ablate))
         (folder / f"{row.tag}.json").write_text(json.dumps(r, indent=1) + "\n")
         lines.append(preset_row(row, r))
     text = "\n".join(lines) + "\n"
-    ref = "" if com_reference == DEFAULT_COM_REFERENCE else f" --com-reference {com_reference}"
+    ref = "" if options.com_reference == DEFAULT_COM_REFERENCE else f" --com-reference {options.com_reference}"
     (folder / "table.md").write_text(f"`nao-getup table --preset {name} --trials {trials} --seed {seed}{ref}`\n\n" + text)
     return text

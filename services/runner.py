@@ -11,13 +11,12 @@ import math
 from pathlib import Path
 
 from getup_core.compensation import lag
-from getup_core.engine import DEFAULT_COM_REFERENCE
 from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
 from getup_core.judging import Judge, JudgeConfig
 
 from .sim import scenarios as S
-from .engine_setup import ABLATIONS, load_engine  # noqa: F401  (re-exported)
+from .engine_setup import ABLATIONS, EngineOptions, load_engine  # noqa: F401  (re-exported)
 from .loop import trial_loop
 from .trace import Trace, keyframe_ends  # noqa: F401  (re-exported)
 from .robot import SimRobot
@@ -41,17 +40,10 @@ def _failure_class(gt, status) -> str:
     return "not_stable"
 
 
-def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None = None,
-              snapshots: str | None = None, max_seconds: float = MAX_SECONDS, first_motion: str | None = None,
-              aborts: bool = True, motions_dir: str | None = None, com_reference: str = DEFAULT_COM_REFERENCE) -> dict:
-    """aborts=False: the engine never aborts (bound studies: services/abort_bounds.py).
-    motions_dir: another motion set than motions/ (a variant under study: `evaluate --motions`).
-    com_reference: the balancer's CoM_foot estimate (EngineConfig.com_reference)."""
-    from . import motion_loader
-
-    engine = load_engine(ablate, first_motion, aborts,
-                         motions=None if motions_dir is None else motion_loader.load_dir(motions_dir),
-                         com_reference=com_reference)
+def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: Trace | None = None,
+              snapshots: str | None = None, max_seconds: float = MAX_SECONDS) -> dict:
+    """One trial of `spec` with the engine `options` describe (ablations, aborts, motion set...)."""
+    engine = load_engine(options)
     robot = SimRobot()
     limits = engine.limits
     sc = S.get(spec.scenario)
@@ -88,7 +80,7 @@ def run_trial(spec: TrialSpec, ablate: tuple[str, ...] = (), trace: Trace | None
         success = judge.success
         result = {
             "scenario": spec.scenario, "seed": spec.seed, "randomize": spec.profile,
-            "slope_deg": cond.slope_deg, "friction": cond.friction, "ablate": list(ablate),
+            "slope_deg": cond.slope_deg, "friction": cond.friction, "ablate": list(options.ablate),
             "solver": [sim.cfg.solver_iterations, sim.cfg.solver_inner_iterations or "adaptive"],
             "solver_boosted_share": round(sim.boosted_steps / max(1, sim.physics_steps), 3),
             "physics_step_s": sim.cfg.physics_step,

@@ -23,16 +23,16 @@ import numpy as np
 import yaml
 
 from . import motion_loader
-from .runner import Trace, keyframe_ends, run_trial
+from .runner import EngineOptions, Trace, keyframe_ends, run_trial
 from .sim.factory import TrialSpec
 
 SHIFT_MM = 5.0  # the thesis: "shifted slightly"; this many mm in the direction of motion
 
 
 def _one(args):
-    spec, ablate = args
+    spec, options = args
     tr = Trace()
-    r = run_trial(spec, ablate=ablate, trace=tr)
+    r = run_trial(spec, options, trace=tr)
     return r, tr
 
 
@@ -47,8 +47,9 @@ def first_attempt_ends(result: dict, tr: Trace) -> dict[tuple[str, str], list[np
     return out
 
 
-def collect(spec: TrialSpec, trials: int, workers: int = 2, ablate: tuple[str, ...] = ("balancer",)) -> tuple[dict, int]:
-    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), ablate) for i in range(trials)]
+def collect(spec: TrialSpec, trials: int, workers: int = 2,
+            options: EngineOptions = EngineOptions(ablate=("balancer",))) -> tuple[dict, int]:
+    jobs = [(dataclasses.replace(spec, seed=spec.seed + i), options) for i in range(trials)]
     ends: dict = defaultdict(list)
     good = 0
     ctx = mp.get_context("spawn")

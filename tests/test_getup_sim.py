@@ -1,7 +1,7 @@
 """Integration: front and back stand up in the simulator (fixed seed), judged by ground truth."""
 import pytest
 
-from services.runner import run_trial
+from services.runner import EngineOptions, run_trial
 from services.sim.factory import TrialSpec
 
 
@@ -16,7 +16,7 @@ def test_get_up_in_the_simulator(scenario, max_time):
 
 
 def test_ablated_run_still_reports_honestly():
-    r = run_trial(TrialSpec(scenario="back", seed=7), ablate=("conditions",))
+    r = run_trial(TrialSpec(scenario="back", seed=7), EngineOptions(ablate=("conditions",)))
     assert r["ablate"] == ["conditions"]
     assert isinstance(r["success"], bool) and r["limit_violations"] == 0
 
@@ -27,7 +27,7 @@ def test_a_lab_robot_stands_with_the_methods_and_fails_without_them():
     ground truth)."""
     spec = TrialSpec(scenario="front", seed=9094, profile="lab")
     on = run_trial(spec, max_seconds=9.0)
-    off = run_trial(spec, ablate=("balancer", "compensation", "conditions"), max_seconds=9.0)
+    off = run_trial(spec, EngineOptions(ablate=("balancer", "compensation", "conditions")), max_seconds=9.0)
     assert on["attempt_outcomes"][0]["outcome"] == "stood", on["attempt_outcomes"]
     assert off["attempt_outcomes"][0]["outcome"] != "stood", off["attempt_outcomes"]
     assert off["attempt_outcomes"][0]["failure_class"] is not None

@@ -79,13 +79,16 @@ def test_the_controller_side_never_loads_the_simulator():
 def test_the_engine_takes_the_feet_reference_by_default():
     """The balancer's CoM_foot is the feet reference unless --com-reference fused; a bad name is refused."""
     from getup_core.messages import SensorFrame
-    from services.engine_setup import load_engine
+    from getup_core.engine import EngineConfig
+    from services.engine_setup import EngineOptions, load_engine
     from getup_core.joints import N_MOTORS
 
     assert load_engine().cfg.com_reference == "feet"
-    assert load_engine(com_reference="fused").cfg.com_reference == "fused"
-    with pytest.raises(ValueError, match="--com-reference"):
-        load_engine(com_reference="imu")
+    assert load_engine(EngineOptions(com_reference="fused")).cfg.com_reference == "fused"
+    with pytest.raises(ValueError, match="--com-reference 'imu'"):
+        EngineOptions(com_reference="imu")
+    with pytest.raises(ValueError, match="EngineConfig.com_reference 'imu'"):
+        EngineConfig(com_reference="imu")
     body = BodyModel.from_figures(F.figures())
     q = np.zeros(N_MOTORS)
     tilted = dict(frame=0, time=0.0, q=q, q_request=q, stiffness=np.ones(N_MOTORS), torque=np.zeros(N_MOTORS),

@@ -19,7 +19,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from services.engine_setup import load_engine  # noqa: E402
+from services.engine_setup import EngineOptions, load_engine  # noqa: E402
 from services.loop import trial_loop  # noqa: E402
 from services.robot import SimRobot  # noqa: E402
 from services.runner import run_trial  # noqa: E402
@@ -33,7 +33,7 @@ def trajectory(spec: TrialSpec, until: float) -> tuple[list[float], list[np.ndar
     detector that starts the get-up fires a few frames earlier or later at another step (the fall
     settles differently); compared by wall time, that shift alone looks like a 10 deg difference
     in every moving joint."""
-    engine = load_engine(ABLATED, None, True)
+    engine = load_engine(EngineOptions(ablate=ABLATED))
     times, qs, pitch = [], [], []
     start: list[float] = []
 
@@ -69,7 +69,7 @@ def main(argv=None) -> int:
         cells = [f"{np.max(np.abs(runs[s][1][i] - ref[1][i])):14.1f} {runs[s][2][i]:6.1f}" for s in steps]
         print(f"{ref[0][i]:17.2f}  " + "  ".join(cells))
     for s in steps:
-        r = run_trial(TrialSpec(scenario=a.scenario, seed=a.seed, profile=a.profile, physics_step=s), ABLATED)
+        r = run_trial(TrialSpec(scenario=a.scenario, seed=a.seed, profile=a.profile, physics_step=s), EngineOptions(ablate=ABLATED))
         print(f"{s * 1000:g} ms:", ", ".join(o["outcome"] for o in r["attempt_outcomes"]), r.get("failure_class") or "")
     return 0
 

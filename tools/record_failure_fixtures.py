@@ -43,7 +43,7 @@ def _record(spec, ablate=(), condition=None, first_motion=None):
 
     R.Record, factory.draw = record, draw
     try:
-        result = R.run_trial(spec, ablate=ablate, first_motion=first_motion)
+        result = R.run_trial(spec, R.EngineOptions(ablate=ablate, first_motion=first_motion))
     finally:
         R.Record, factory.draw = orig_record, orig_draw
     dt = 0.01
