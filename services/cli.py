@@ -192,6 +192,7 @@ def _options(args, **overrides):
     from services.engine_setup import EngineOptions
 
     kw = dict(ablate=_ablate(args), motions_dir=getattr(args, "motions", None),
+              first_motion=getattr(args, "first_motion", None),
               com_reference=getattr(args, "com_reference", None) or EngineOptions.com_reference)
     kw.update(overrides)
     try:
@@ -200,14 +201,17 @@ def _options(args, **overrides):
         raise UsageError(str(e)) from None
 
 
-def _motions_ok(directory: str | None = None) -> None:
+def _motions_ok(directory: str | None = None, first_motion: str | None = None) -> None:
+    """The motion set loads, and --first-motion (if given) is one of its motions."""
     from getup_core.keyframes import MotionError
     from services import motion_loader
 
     try:
-        motion_loader.load_dir(directory or motion_loader.MOTIONS_DIR)
+        motions = motion_loader.load_dir(directory or motion_loader.MOTIONS_DIR)
     except MotionError as e:
         raise UsageError(f"motion set: {e}") from None
+    if first_motion is not None and first_motion not in motions:
+        raise UsageError(f"--first-motion {first_motion!r}: no such motion (choose from {', '.join(sorted(motions))})")
 
 
 def cmd_run(args) -> int:
@@ -218,7 +222,7 @@ def cmd_run(args) -> int:
     spec = _spec(args)
     options = _options(args)
     ablate = options.ablate
-    _motions_ok()
+    _motions_ok(options.motions_dir, options.first_motion)
     trace = Trace() if args.plot else None
     result = run_trial(spec, options, trace=trace, snapshots=args.snapshots)
     if args.plot:
@@ -240,7 +244,7 @@ def _campaign(args):
     """(spec, engine options) of a many-trial command, with its --trials and --workers checked."""
     spec = _spec(args)
     options = _options(args)
-    _motions_ok(options.motions_dir)
+    _motions_ok(options.motions_dir, options.first_motion)
     if args.trials < 1:
         raise UsageError(f"--trials {args.trials}: must be at least 1")
     if args.workers < 1:
@@ -497,6 +501,15 @@ def run_service(name: str, argv: list[str]) -> int:
     return int(importlib.import_module(SERVICES[name]).main(argv) or 0)
 
 
+def _variant_args(p: argparse.ArgumentParser) -> None:
+    """The options that study a motion: another motion set, or one motion forced first."""
+    p.add_argument("--motions", default=None, metavar="DIR",
+                   help="a variant motion set (a copy of motions/ with a change under study) instead of motions/")
+    p.add_argument("--first-motion", default=None, metavar="NAME",
+                   help="play this motion at the first decision instead of the one the engine chooses "
+                        "(e.g. front, which otherwise runs only after a failed front_fast); later attempts choose as usual")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from getup_core.engine import COM_REFERENCES, DEFAULT_COM_REFERENCE
 
@@ -517,6 +530,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, metavar="FILE.png",
                    help="the thesis's figure 6.1 panels, beside the same trial without the methods")
     p.add_argument("--snapshots", default=None, metavar="DIR")
+    _variant_args(p)
     p.set_defaults(fn=cmd_run)
 
     p = sub.add_parser("evaluate", help="many seeded trials in parallel, with a summary")
@@ -524,8 +538,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--trials", type=int, default=50)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
-    p.add_argument("--motions", default=None, metavar="DIR",
-                   help="a variant motion set (a copy of motions/ with a change under study) instead of motions/")
+    _variant_args(p)
     p.add_argument("--com-reference", default=DEFAULT_COM_REFERENCE, choices=COM_REFERENCES,
                    help="the balancer's CoM_foot: the soles as the reference of up where both lie flat in one plane, else the fused IMU angles (feet, the default), or the fused angles always (fused); docs/methods.md")
     p.set_defaults(fn=cmd_evaluate)

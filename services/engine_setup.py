@@ -41,10 +41,12 @@ class EngineOptions:
             object.__setattr__(self, "motions_dir", str(self.motions_dir))
 
     def summary(self) -> dict:
-        """The options a campaign's summary records (motions_dir only when it is not motions/)."""
+        """The options a campaign's summary records (motions_dir and first_motion only when set)."""
         out: dict = {"ablate": list(self.ablate)}
         if self.motions_dir is not None:
             out["motions_dir"] = self.motions_dir
+        if self.first_motion is not None:
+            out["first_motion"] = self.first_motion
         out["com_reference"] = self.com_reference
         return out
 

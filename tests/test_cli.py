@@ -75,6 +75,8 @@ def test_motions_check_ok_and_bad_file(tmp_path):
     (["evaluate", "--scenario", "back", "--effort-fraction", "arm"], "expected CLASS=FRACTION"),
     (["bench", "sim", "--repeats", "0"], "--repeats 0"),
     (["bench", "sim", "--solver", "15,0"], "--solver '15,0'"),
+    (["run", "--scenario", "front", "--first-motion", "cartwheel"], "--first-motion 'cartwheel': no such motion"),
+    (["evaluate", "--scenario", "front", "--trials", "1", "--first-motion", "frnt"], "--first-motion 'frnt'"),
 ])
 def test_getup_commands_reject_bad_input(argv, needle):
     assert_one_line_error(argv, needle)
@@ -145,3 +147,17 @@ def test_evaluate_runs_a_variant_motion_set_and_rejects_a_bad_one(tmp_path):
     (variant / "back.yaml").write_text(text.replace("duration: 0.3", "duration: soon", 1))
     assert_one_line_error(["evaluate", "--scenario", "back", "--trials", "1", "--motions", str(variant)],
                           "motion set: back.yaml: motion back: keyframe")
+
+
+def test_first_motion_forces_the_first_decision(tmp_path):
+    """`--first-motion front`: the prone robot plays front (which otherwise runs only after a
+    failed front_fast) as its first motion, and the campaign records the choice."""
+    out = tmp_path / "e.json"
+    r = subprocess.run(CLI + ["evaluate", "--scenario", "front", "--trials", "1", "--workers", "1", "--seed", "4",
+                              "--first-motion", "front", "--json", str(out)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    assert d["first_motion"] == "front"
+    assert d["results"][0]["motions"][0] == "front"
+    assert d["results"][0]["attempt_outcomes"][0]["motion"].startswith("front ") or \
+        d["results"][0]["attempt_outcomes"][0]["motion"] == "front"
