@@ -17,7 +17,6 @@ from collections import Counter
 import numpy as np
 
 from .engine_setup import EngineOptions
-
 from .runner import run_trial
 from .sim.factory import TrialSpec
 
