@@ -269,3 +269,17 @@ def test_a_motion_that_ends_during_an_fsr_dip_settles_instead_of_starting_a_new_
         e.step(frame(pitch_deg=2, q=pose(**STAND_LEGS), feet=feet, n=n, t=n * 0.01))
     assert e.status.state == "settling", e.status
     assert e.status.attempt == attempt
+
+
+@pytest.mark.parametrize("pitch, frames", [(-15.0, 80), (-5.0, 40)])
+def test_from_split_rises_slower_while_the_trunk_still_leans_back(pitch, frames):
+    """from_split's first keyframe takes 0.8 s when FromSplit starts with the trunk at or behind
+    -12 deg (a weak sit-up, downhill: a slower rise adds less backward momentum), else 0.4 s."""
+    e = GetUpEngine(MOTIONS, LIM, EngineConfig(), first_motion="from_split")
+    names = []
+    for k in range(300):
+        _, st = e.step(frame(pitch_deg=pitch, feet=5, t=k * 0.01, n=k))
+        if st.motion == "from_split":
+            names.append(st.keyframe_name)
+    assert "HalfSplitt_1" in names
+    assert abs(names.count("HalfSplitt_0") - frames) <= 1
