@@ -346,7 +346,7 @@ def cmd_table(args) -> int:
                 raise UsageError(str(e)) from None
             return 0
         _motions_ok()
-        print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out, _options(args)), end="")
+        print(preset_table(args.preset, args.trials, args.seed, args.workers, args.out, _options(args), args.fresh), end="")
         return 0
     if args.trials is None:
         args.trials = 50
@@ -546,6 +546,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("table", help="campaigns as a table: all get-up scenarios on one profile, or a preset")
     p.add_argument("--preset", default=None, help="calibration (the thesis's figures), methods or numerics")
     p.add_argument("--render", action="store_true", help="(preset) the table again from the campaigns in --out, rerunning nothing")
+    p.add_argument("--fresh", action="store_true",
+                   help="(preset) run every row, even one whose campaign (same code, data, spec, options, trials) is already under --out")
     p.add_argument("--trials", type=int, default=None, help="seeds per row (default 50; a preset has its own)")
     p.add_argument("--seed", type=int, default=None, help="first seed (default 1000; a preset has its own)")
     p.add_argument("--randomize", default="none")

@@ -17,6 +17,7 @@ from collections import Counter
 import numpy as np
 
 from .engine_setup import EngineOptions
+from .provenance import provenance
 from .runner import run_trial
 from .sim.factory import TrialSpec
 
@@ -91,4 +92,4 @@ def evaluate(spec: TrialSpec, trials: int, workers: int = 2, options: EngineOpti
                 results.append(r)
     results.sort(key=lambda r: r["seed"])
     return {"scenario": spec.scenario, "randomize": spec.profile, "seed": spec.seed, **options.summary(),
-            **summarize(results), "results": results}
+            **summarize(results), "provenance": provenance(spec, options, trials), "results": results}

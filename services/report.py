@@ -4,11 +4,13 @@ is validated against; `--preset numerics`: the calibration at other numerics).""
 from __future__ import annotations
 
 import json
+import sys
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from getup_core.engine import DEFAULT_COM_REFERENCE
 
+from . import provenance as P
 from .engine_setup import EngineOptions
 from .evaluate import evaluate
 from .sim.factory import TrialSpec
@@ -190,20 +192,32 @@ def render_preset(name: str, out: str = "results") -> str:
 
 
 def preset_table(name: str, trials: int | None = None, seed: int | None = None, workers: int = 2,
-                 out: str = "results", options: EngineOptions = EngineOptions()) -> str:
+                 out: str = "results", options: EngineOptions = EngineOptions(), fresh: bool = False) -> str:
     """Run every row of a preset (seeds seed..seed+trials-1 for each row: the same robots in every
     row) and return the markdown table; the campaigns go to out/<name>/<row>.json.
-    options: the engine for every row (each row sets its own ablations)."""
+    options: the engine for every row (each row sets its own ablations).
+    A row whose campaign already lies under out/ with the same provenance (services/provenance.py:
+    the same code, data, spec, options and trials) is taken from there, unless `fresh`."""
     rows = PRESETS[name]
     d_trials, d_seed = PRESET_DEFAULTS[name]
     trials, seed = trials or d_trials, d_seed if seed is None else seed
     folder = Path(out, name)
     folder.mkdir(parents=True, exist_ok=True)
     lines = [PRESET_HEADER, PRESET_RULE]
+    done = {} if fresh else P.index(out)
+    code = P.fingerprint(options.motions_dir)
     for row in rows:
         n = row.trials if row.trials and trials == d_trials else trials
-        r = evaluate(row.spec(seed), n, workers=workers, options=replace(options, ablate=row.ablate))
+        row_options = replace(options, ablate=row.ablate)
+        prov = P.provenance(row.spec(seed), row_options, n, code)
+        path = done.get(P.key(prov))
+        if path is not None:
+            r = json.loads(path.read_text(encoding="utf-8"))
+            print(f"{row.label}: the same campaign as {path} (same provenance), taken from there", file=sys.stderr)
+        else:
+            r = evaluate(row.spec(seed), n, workers=workers, options=row_options)
         (folder / f"{row.tag}.json").write_text(json.dumps(r, indent=1) + "\n")
+        done[P.key(prov)] = folder / f"{row.tag}.json"
         lines.append(preset_row(row, r))
     text = "\n".join(lines) + "\n"
     ref = "" if options.com_reference == DEFAULT_COM_REFERENCE else f" --com-reference {options.com_reference}"
