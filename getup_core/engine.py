@@ -89,18 +89,14 @@ class EngineConfig:
 
 
 # The engine's plausibility bounds on a frame (wider than a NAO moves, narrower than what
-# messages.SensorFrame accepts at all): joint angles, gyro [rad/s], accel [m/s^2], FSRs [N].
-_FRAME_BOUNDS = {"q": (N_MOTORS, math.pi), "gyro": (3, 40.0), "accel": (3, 60.0),
-                 "fsr_left": (4, (-1.0, 100.0)), "fsr_right": (4, (-1.0, 100.0))}  # (size, bound)
-
-
-def _bounds(i: int) -> np.ndarray:
-    """The lower (i=0) or upper (i=1) bounds of the concatenated frame vectors."""
-    return np.concatenate([np.full(n, ((-b, b) if isinstance(b, float) else b)[i])
-                           for n, b in _FRAME_BOUNDS.values()])
-
-
-_FRAME_LO, _FRAME_HI = _bounds(0), _bounds(1)
+# messages.SensorFrame accepts at all), and what a value outside them is called: field ->
+# (low, high, problem). Joint angles [rad], gyro [rad/s], accel [m/s^2], FSRs [N].
+_FRAME_BOUNDS = {"q": (-math.pi, math.pi, "joint angle out of range"),
+                 "gyro": (-40.0, 40.0, "IMU value out of range"), "accel": (-60.0, 60.0, "IMU value out of range"),
+                 "fsr_left": (-1.0, 100.0, "FSR value out of range"), "fsr_right": (-1.0, 100.0, "FSR value out of range")}
+_FRAME_LO, _FRAME_HI = (np.concatenate([np.full(SensorFrame.SIZES[k], b[i]) for k, b in _FRAME_BOUNDS.items()])
+                        for i in (0, 1))
+_PITCH_MAX, _ROLL_MAX = math.pi + 1e-6, math.pi / 2 + 1e-6  # fused torso angles [rad]
 
 
 def _finite(x: np.ndarray) -> np.ndarray:
@@ -447,30 +443,27 @@ class GetUpEngine:
         except (TypeError, ValueError):
             ok = False
         p, r = frame.torso_pitch, frame.torso_roll
-        if ok and abs(p) <= math.pi + 1e-6 and abs(r) <= math.pi / 2 + 1e-6:
+        if ok and abs(p) <= _PITCH_MAX and abs(r) <= _ROLL_MAX:
             return None
         return GetUpEngine._frame_problem(frame)
 
     @staticmethod
     def _frame_problem(frame: SensorFrame) -> str | None:
-        """The first thing wrong with a frame that failed the fast test, in words."""
-        vecs = {"q": frame.q, "gyro": frame.gyro, "accel": frame.accel, "fsr_left": frame.fsr_left,
-                "fsr_right": frame.fsr_right}
+        """The first thing wrong with a frame that failed the fast test, in words (the same
+        _FRAME_BOUNDS: shapes and finiteness first, then the torso angles, then each field)."""
+        vecs = {name: getattr(frame, name) for name in _FRAME_BOUNDS}
         for name, v in vecs.items():
-            if np.shape(v) != (_FRAME_BOUNDS[name][0],):
-                return f"{name} has shape {np.shape(v)}, expected ({_FRAME_BOUNDS[name][0]},)"
+            if np.shape(v) != (SensorFrame.SIZES[name],):
+                return f"{name} has shape {np.shape(v)}, expected ({SensorFrame.SIZES[name]},)"
             if not np.all(np.isfinite(v)):
                 return f"{name} is not finite"
         if not (math.isfinite(frame.torso_pitch) and math.isfinite(frame.torso_roll)):
             return "torso angles are not finite"
-        if abs(frame.torso_pitch) > math.pi + 1e-6 or abs(frame.torso_roll) > math.pi / 2 + 1e-6:
+        if abs(frame.torso_pitch) > _PITCH_MAX or abs(frame.torso_roll) > _ROLL_MAX:
             return "torso angles out of range"
-        if np.any(np.abs(frame.q) > math.pi):
-            return "joint angle out of range"
-        if np.any(np.abs(frame.gyro) > 40.0) or np.any(np.abs(frame.accel) > 60.0):
-            return "IMU value out of range"
-        if np.any(frame.fsr_left < -1) or np.any(frame.fsr_right < -1) or np.any(frame.fsr_left > 100) or np.any(frame.fsr_right > 100):
-            return "FSR value out of range"
+        for name, (lo, hi, problem) in _FRAME_BOUNDS.items():
+            if np.any(vecs[name] < lo) or np.any(vecs[name] > hi):
+                return problem
         return None
 
     # ------------------------------------------------------------------ the frame
