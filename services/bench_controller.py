@@ -41,11 +41,6 @@ PACE_S = 0.01  # the frame period the service idles between steps
 PACE_EVERY = 2  # time every other step, after a PACE_S sleep (the others keep the engine's timeline)
 
 
-def _pct(t: np.ndarray) -> dict:
-    return {"p50": round(float(np.percentile(t, 50)), 4), "p99": round(float(np.percentile(t, 99)), 4),
-            "max": round(float(t.max()), 4)}
-
-
 def paced(recordings: dict) -> np.ndarray:
     """Step times [ms] of every PACE_EVERY-th frame, each after a PACE_S sleep: the service's case."""
     from services.engine_setup import load_engine
@@ -65,6 +60,7 @@ def paced(recordings: dict) -> np.ndarray:
 
 
 def run(repeats: int = 5) -> dict:
+    from services.bench import _pct
     from services.engine_setup import load_engine
 
     recordings = {s: record(s) for s in ("back", "front")}

@@ -178,13 +178,8 @@ def cmd_sim(args) -> int:
 
 
 def _ablate(args) -> tuple[str, ...]:
-    from services.runner import ABLATIONS
-
-    out = tuple(dict.fromkeys(a.strip() for arg in (args.ablate or []) for a in arg.split(",") if a.strip()))
-    for a in out:
-        if a not in ABLATIONS:
-            raise UsageError(f"--ablate {a!r}: choose from {', '.join(ABLATIONS)}")
-    return out
+    """--ablate's names (repeated or comma-separated), in order; EngineOptions checks them."""
+    return tuple(dict.fromkeys(a.strip() for arg in (args.ablate or []) for a in arg.split(",") if a.strip()))
 
 
 def _options(args, **overrides):

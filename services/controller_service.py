@@ -48,12 +48,12 @@ class ControllerService:
     def __init__(self, session, robot: str, keys: Keys = Keys(), motions_dir: str | Path | None = None,
                  ablate: tuple[str, ...] = (), hold_after_s: float = 0.1, reload_s: float = 0.5) -> None:
         from . import motion_loader
-        from .engine_setup import EngineOptions, check_ablate, load_engine
+        from .engine_setup import EngineOptions, load_engine
 
         self.session = session
         self.robot = check_robot(robot)
         self.keys = keys
-        self.ablate = check_ablate(ablate)
+        self.ablate = EngineOptions(ablate=ablate).ablate  # checked
         self.library = motion_loader.MotionLibrary(motions_dir or motion_loader.MOTIONS_DIR)
         self.engine = load_engine(EngineOptions(ablate=self.ablate), motions=self.library.motions)
         self.lock = threading.Lock()
@@ -70,13 +70,6 @@ class ControllerService:
         self.reloads = 0
         self.step_ms: list[float] = []
         self._decl = []
-
-    def _with_ablation(self, motions):
-        from getup_core.keyframes import without_conditions
-
-        if "conditions" in self.ablate:
-            return {k: without_conditions(m) for k, m in motions.items()}
-        return motions
 
     # ------------------------------------------------------------------ bus
     def start(self) -> None:
@@ -163,13 +156,15 @@ class ControllerService:
         self.pub_status.put(wire.encode("getup_status", st), attachment=wire.attachment(seq))
 
     def _reload(self) -> bool:
+        from .engine_setup import ablated
+
         ok = self.library.reload()
         if not ok:
             log.error("controller %s: motion reload rejected, keeping the running set: %s", self.robot,
                       self.library.last_error)
             return False
         with self.lock:
-            self.engine.set_motions(self._with_ablation(self.library.motions))
+            self.engine.set_motions(ablated(self.library.motions, self.ablate))
         self.reloads += 1
         log.info("controller %s: motions reloaded (%d)", self.robot, len(self.library.motions))
         return True

@@ -51,13 +51,18 @@ class EngineOptions:
         return out
 
 
+def ablated(motions: dict[str, Motion], ablate: tuple[str, ...]) -> dict[str, Motion]:
+    """The motions as the ablation plays them: without conditions, optional keyframes and waits
+    when "conditions" is ablated (the engine's other switches are EngineConfig's)."""
+    return {k: without_conditions(m) for k, m in motions.items()} if "conditions" in ablate else motions
+
+
 def load_engine(options: EngineOptions = EngineOptions(), motions: dict[str, Motion] | None = None) -> GetUpEngine:
     """The engine `options` describe; `motions` (already loaded) overrides options.motions_dir."""
     if motions is None:
         motions = motion_loader.load_dir() if options.motions_dir is None else motion_loader.load_dir(options.motions_dir)
     ablate = options.ablate
-    if "conditions" in ablate:
-        motions = {k: without_conditions(m) for k, m in motions.items()}
+    motions = ablated(motions, ablate)
     config = EngineConfig(balancer="balancer" not in ablate, compensation="compensation" not in ablate,
                           aborts=options.aborts, com_reference=options.com_reference)
     return GetUpEngine(motions, motion_loader.limits(), config, ArmGeometry.from_figures(F.figures()),
