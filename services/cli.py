@@ -182,14 +182,13 @@ def _ablate(args) -> tuple[str, ...]:
     return tuple(dict.fromkeys(a.strip() for arg in (args.ablate or []) for a in arg.split(",") if a.strip()))
 
 
-def _options(args, **overrides):
+def _options(args):
     """The engine options of a command line (services.engine_setup.EngineOptions), checked."""
     from services.engine_setup import EngineOptions
 
     kw = dict(ablate=_ablate(args), motions_dir=getattr(args, "motions", None),
               first_motion=getattr(args, "first_motion", None),
               com_reference=getattr(args, "com_reference", None) or EngineOptions.com_reference)
-    kw.update(overrides)
     try:
         return EngineOptions(**kw)
     except ValueError as e:
