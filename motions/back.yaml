@@ -187,10 +187,12 @@ keyframes:
       pitch: [-110.0, 10.0]
       roll: [-90.0, 90.0]
     wait:
-      # ... or until the trunk rolls back past -105 deg: the push has failed, swing the legs again
+      # ... or until the trunk rolls back past -105 deg: the push has failed, swing the legs again.
+      # -78 (was -70): with the converged solver the arms lift the trunk slower, and the last 8 deg
+      # only cost time; tuning seeds 7000+ stood as often or more (docs/methods.md, "The back's waits")
       until:
         any:
-        - {var: torso_pitch, min: -70.0}
+        - {var: torso_pitch, min: -78.0}
         - {var: torso_pitch, max: -105.0}
       max: 1.0
       cancel: null

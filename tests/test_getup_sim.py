@@ -33,12 +33,13 @@ def test_a_lab_robot_stands_with_the_methods_and_fails_without_them():
     assert off["attempt_outcomes"][0]["failure_class"] is not None
 
 
-@pytest.mark.parametrize("seed, rescue", [(7104, "ArmPush_16"), (7105, "ReSwing_13c")])
+@pytest.mark.parametrize("seed, rescue", [(7156, "ArmPush_16"), (7100, "ReSwing_13c")])
 def test_the_backs_rescues_lift_a_trunk_that_leans_back_on_a_downhill(seed, rescue):
-    """Two `lab` robots on the 2.1 deg downhill whose first attempt used to fall back (traced in
-    docs/methods.md): 7104 sits still at -19 deg after Splitt_15's wait, and the elbows push it
-    forward; 7105's trunk rolls back onto weak elbows in ArmPushing_13, and the legs swing again.
-    Both stand on the first attempt, judged by ground truth, and the rescue ran in it."""
+    """Two `lab` robots on the 2.1 deg downhill (tuning seeds) whose trunk leans back: in 7156 it
+    sits still after Splitt_15's wait and the elbows push it forward (ArmPush_16); in 7100 it rolls
+    back onto weak elbows in ArmPushing_13 and the legs swing again (ReSwing_13c; docs/methods.md
+    traces both rescues). Both stand on the first attempt, judged by ground truth, and the rescue
+    ran in it."""
     from services.trace import Trace
 
     spec = TrialSpec(scenario="back", seed=seed, profile="lab", slope_deg=2.1, slope_dir="downhill")

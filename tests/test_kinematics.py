@@ -63,7 +63,9 @@ def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
     # the fused tilt's error, which the fused estimate keeps (docs/methods.md, "CoM_foot").
     flat = e["spread"] <= 0.005
     assert flat.sum() > 200
-    assert float(np.median(e["feet_reference"][flat])) <= 1.5 < float(np.median(e["fused"][flat]))
+    feet, fused = e["feet_reference"][flat], e["fused"][flat]
+    assert float(np.median(feet)) <= 1.5 and float(np.median(feet)) < float(np.median(fused))
+    assert float(np.percentile(feet, 95)) < float(np.percentile(fused, 95)) / 2
     # The engine's estimate (the feet reference) within 3 mm on nearly every flat-soles frame.
     assert float(np.mean(e["feet_reference"][flat] <= 3.0)) >= 0.95
 

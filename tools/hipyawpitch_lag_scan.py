@@ -1,0 +1,56 @@
+"""The peak HipYawPitch lag of each `lab` front_fast first attempt, methods off and on, seed by
+seed: where the thesis's figure 6.1 lag (15-20 deg under load) occurs, and whether the attempts
+that fail are the ones that lag (issue 9 item 6, docs/calibration.md "Figure 6.1").
+
+    .venv/bin/python tools/hipyawpitch_lag_scan.py --seed 9000 --trials 40 --workers 2
+
+One line per seed: seed, then for the methods-off engine (the calibration's) and the full engine
+each the first attempt's outcome, its failure class and the largest |HipYawPitch request - angle|
+[deg] during it (the trace's hyp_lag, as figure 6.1 plots it). Judged by ground truth.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from multiprocessing import Pool
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from services.runner import EngineOptions, run_trial  # noqa: E402
+from services.sim.factory import TrialSpec  # noqa: E402
+from services.trace import Trace  # noqa: E402
+
+ENGINES = (("methods off", EngineOptions(ablate=("balancer", "compensation", "conditions"))),
+           ("methods on", EngineOptions()))
+
+
+def scan(seed: int) -> list:
+    """The seed's row: per engine, the first attempt's outcome, failure class and peak lag."""
+    row: list = [seed]
+    for _, options in ENGINES:
+        trace = Trace()
+        r = run_trial(TrialSpec(scenario="front", seed=seed, profile="lab"), options, trace=trace, max_seconds=9.0)
+        first = np.array(trace.attempt) == 1
+        lag = np.abs(np.array(trace.hyp_lag, dtype=float))[first]
+        outcome = r["attempt_outcomes"][0]
+        row += [outcome["outcome"], outcome.get("failure_class") or "-", round(float(lag.max()), 1) if lag.size else 0.0]
+    return row
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--seed", type=int, default=9000)
+    ap.add_argument("--trials", type=int, default=40)
+    ap.add_argument("--workers", type=int, default=2)
+    args = ap.parse_args()
+    print("seed", *(f"{name}: outcome class peak_lag_deg" for name, _ in ENGINES), sep=" | ")
+    with Pool(args.workers) as pool:
+        for row in pool.imap(scan, range(args.seed, args.seed + args.trials)):
+            print(*row, flush=True)
+
+
+if __name__ == "__main__":
+    main()
