@@ -99,6 +99,26 @@ keyframes:
       until: {var: torso_pitch, max: 70.0}
       max: 0.5
       cancel: 8
+# ArmsPushBack (2026-12-20, not B-Human's): a robot that hangs on all fours, torso still pitched
+# 64 deg or more and not rising, would cross PushingWithArmsFromGround_5's 62 deg bound; stiff arms
+# push the torso back first (dr training seeds 7000-7059: 53 -> 56 of 60; docs/methods.md)
+- if: {all: [{var: torso_pitch, min: 64.0}, {var: pitch_rate, min: -20.0}]}
+  then:
+  - name: ArmsPushBack
+    duration: 0.3
+    left_arm: [35.0, 10.0, null, null, null, null]
+    right_arm: [35.0, -10.0, null, null, null, null]
+    left_leg: [-54.24, -19.8, -88.0, 121.0, -40.0, 5.0]
+    right_leg: [null, 19.37, -88.0, 121.0, -30.0, 6.92]
+    stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
+      RElbowRoll: 1.0}
+    abort:
+      pitch: [-10.0, 160.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, max: 60.0}
+      max: 0.5
+      cancel: 8
 - name: PushingWithArmsFromGround_5
   duration: 0.25
   head: [-0.0, -30.0]
