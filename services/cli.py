@@ -548,7 +548,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--scenarios", default=None, help="comma-separated subset")
     p.add_argument("--ablate", action="append", default=[], help="balancer,compensation,conditions (any subset)")
-    p.add_argument("--out", default="results")
+    p.add_argument("--out", default="results",
+                   help="where the campaigns go (a preset's into OUT/<preset>/, or OUT itself if it is named after the preset)")
     p.add_argument("--com-reference", default=DEFAULT_COM_REFERENCE, choices=COM_REFERENCES,
                    help="(preset) the balancer's CoM_foot estimate for every row (see evaluate)")
     _solver_arg(p)

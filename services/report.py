@@ -178,8 +178,8 @@ def preset_row(row: PresetRow, r: dict) -> str:
 
 
 def render_preset(name: str, out: str = "results") -> str:
-    """The preset's table again from the campaigns already in out/<name>/ (no trial is rerun)."""
-    folder = Path(out, name)
+    """The preset's table again from the campaigns already in preset_folder(out, name) (no trial is rerun)."""
+    folder = preset_folder(out, name)
     lines = [PRESET_HEADER, PRESET_RULE]
     trials = seed = None
     for row in PRESETS[name]:
@@ -192,20 +192,28 @@ def render_preset(name: str, out: str = "results") -> str:
     return "\n".join(lines) + "\n"
 
 
+def preset_folder(out: str, name: str) -> Path:
+    """Where a preset's campaigns go: out/<name>/, or out itself when it already is that folder
+    (`--out results/methods` for the methods preset), so that the obvious spelling does not
+    write a second copy to results/methods/methods/."""
+    base = Path(out)
+    return base if base.name == name else base / name
+
+
 def preset_table(name: str, trials: int | None = None, seed: int | None = None, workers: int = 2,
                  out: str = "results", options: EngineOptions = EngineOptions(), fresh: bool = False) -> str:
     """Run every row of a preset (seeds seed..seed+trials-1 for each row: the same robots in every
-    row) and return the markdown table; the campaigns go to out/<name>/<row>.json.
+    row) and return the markdown table; the campaigns go to preset_folder(out, name)/<row>.json.
     options: the engine for every row (each row sets its own ablations).
     A row whose campaign already lies under out/ with the same provenance (services/provenance.py:
     the same code, data, spec, options and trials) is taken from there, unless `fresh`."""
     rows = PRESETS[name]
     d_trials, d_seed = PRESET_DEFAULTS[name]
     trials, seed = trials or d_trials, d_seed if seed is None else seed
-    folder = Path(out, name)
+    folder = preset_folder(out, name)
     folder.mkdir(parents=True, exist_ok=True)
     lines = [PRESET_HEADER, PRESET_RULE]
-    done = {} if fresh else P.index(out)
+    done = {} if fresh else P.index(folder.parent)  # every preset's folder beside this one
     code = P.fingerprint(options.motions_dir)
     for row in rows:
         n = row.trials if row.trials and trials == d_trials else trials

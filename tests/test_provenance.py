@@ -35,6 +35,23 @@ def test_a_shared_row_is_run_once_and_a_changed_one_again(tmp_path, monkeypatch)
     assert len(calls) == 4  # --fresh runs every row
 
 
+def test_out_naming_the_preset_folder_itself_writes_there(tmp_path, monkeypatch):
+    """`--out results/methods` for the methods preset writes to results/methods/, not to a nested
+    results/methods/methods/, and reuses the rows it finds there."""
+    row = R.PresetRow("none sitting", "sitting", "none", "validation", "-")
+    monkeypatch.setitem(R.PRESETS, "a", (row,))
+    monkeypatch.setitem(R.PRESET_DEFAULTS, "a", (1, 500))
+    calls = []
+    real = R.evaluate
+    monkeypatch.setattr(R, "evaluate", lambda spec, trials, **kw: calls.append(1) or real(spec, trials, **{**kw, "progress": False}))
+    R.preset_table("a", workers=1, out=str(tmp_path))
+    R.preset_table("a", workers=1, out=str(tmp_path / "a"))
+    assert not (tmp_path / "a" / "a").exists()
+    assert (tmp_path / "a" / "none_sitting.json").exists() and len(calls) == 1
+    assert R.preset_folder("results", "methods") == Path("results", "methods")
+    assert R.preset_folder("results/methods", "methods") == Path("results", "methods")
+
+
 def test_the_fingerprint_follows_every_motion_file(tmp_path):
     variant = tmp_path / "m"
     shutil.copytree(MOTIONS_DIR, variant)
