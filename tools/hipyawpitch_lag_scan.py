@@ -11,8 +11,8 @@ each the first attempt's outcome, its failure class and the largest |HipYawPitch
 from __future__ import annotations
 
 import argparse
+import multiprocessing as mp
 import sys
-from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
@@ -47,7 +47,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
     print("seed", *(f"{name}: outcome class peak_lag_deg" for name, _ in ENGINES), sep=" | ")
-    with Pool(args.workers) as pool:
+    with mp.get_context("spawn").Pool(args.workers) as pool:  # as evaluate's: no forked Bullet state
         for row in pool.imap(scan, range(args.seed, args.seed + args.trials)):
             print(*row, flush=True)
 

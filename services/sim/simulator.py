@@ -4,7 +4,7 @@
 the actuator law applied in each), and returns the SensorFrame the robot measured. The
 ground truth (`ground_truth()`) is for evaluation only; the controller never sees it.
 
-Physics settings (see README "Physics step"): a 5 ms step, two substeps per 10 ms frame, 50
+Physics settings (docs/physics.md, "Physics step"): a 5 ms step, two substeps per 10 ms frame, 50
 solver iterations. The non-contact constraints (motors, the HipYawPitch gear, joint limits) get
 one sweep per iteration, and three while the gear's residual is above GEAR_TOLERANCE_DEG: the
 residual is the solver's own error signal (the two HipYawPitch joints are one motor), so the
