@@ -18,7 +18,8 @@ The rules, tried in this order (the first that holds names the attempt):
 | arm_not_forward | FrontFast/Front: a shoulder pitch more than 30 deg from its request for 0.1 s while the arms push at full stiffness (ArmPushing; the arm not forward, folded) |
 | tipped_back | the torso rose (20 deg or more above its lowest pitch) and the attempt ended with it behind, below -35 deg pitch: it tipped back out of the squat, or did not tip forward out of the sit-up (soft or hot knees, backward momentum) |
 | hip_lag | the attempt ended forwards (torso above 45 deg pitch) while HipYawPitch lagged 10 deg or more, or a hip pitch 20 deg or more (the leg joints do not follow under the body's weight) |
-| other | none of the above (e.g. a front get-up that never rose onto its legs without a lagging hip) |
+| not_risen | FrontFast/Front: the push onto the legs (PushingWithArmsFromGround) began with the torso pitched more than 70 deg, and the attempt ended forwards (above 45 deg): the motion went on before the body had risen and its weight was back over the legs (the thesis 5.4: without FrontFast's wait at 70 deg the NAOs went on at 100-130 deg) |
+| other | none of the above (e.g. a front get-up that rose in time and still did not get onto its legs, without a lagging hip) |
 """
 from __future__ import annotations
 
@@ -31,7 +32,7 @@ from .compensation import DELAY_FRAMES
 from .joints import INDEX, MOTORS, N_MOTORS
 
 CLASSES = ("residual_momentum", "side_not_resolved", "stuck_joint", "arm_caught", "arm_not_forward",
-           "tipped_back", "hip_lag", "other")
+           "tipped_back", "hip_lag", "not_risen", "other")
 LAG_FRAMES = DELAY_FRAMES  # the lag as compensation.py measures it
 D = math.radians
 SIDE_ROLL = D(50)
@@ -41,6 +42,8 @@ ARM_CAUGHT_ERROR, ARM_CAUGHT_FRAMES = D(40.0), 20
 ARM_FORWARD_ERROR, ARM_FORWARD_FRAMES = D(30.0), 10
 BACKWARD_PITCH, ROSE = D(-35.0), D(20.0)
 FORWARD_PITCH = D(45.0)
+RISEN_PITCH = D(70.0)  # FrontFast's wait after its arm push (MISSION 3.2, the thesis 5.4)
+PUSH_KEYFRAME = "PushingWithArmsFromGround"
 HYP_LAG, HIP_PITCH_LAG = D(10.0), D(20.0)
 _SHOULDERS = (INDEX["LShoulderPitch"], INDEX["RShoulderPitch"])
 _HYP = INDEX["LHipYawPitch"]
@@ -119,6 +122,12 @@ def _backward(records: list[Record]) -> bool:
     return pitches[-1] < BACKWARD_PITCH and max(pitches) - min(pitches) >= ROSE
 
 
+def _not_risen(records: list[Record]) -> bool:
+    """The push onto the legs began before the torso had risen to RISEN_PITCH (see the table)."""
+    start = next((r for r in records if (r.keyframe or "").startswith(PUSH_KEYFRAME)), None)
+    return start is not None and start.pitch > RISEN_PITCH and records[-1].pitch > FORWARD_PITCH
+
+
 def classify(records: list[Record], outcome: str) -> str:
     """The failure class of one failed attempt (`outcome` is the judge's: not `stood`)."""
     if outcome == "fell_after_standing":
@@ -142,4 +151,6 @@ def classify(records: list[Record], outcome: str) -> str:
     if last.pitch > FORWARD_PITCH and (np.max(np.abs(lag[:, _HYP])) >= HYP_LAG
                                        or np.max(np.abs(lag[:, list(_HIP_PITCHES)])) >= HIP_PITCH_LAG):
         return "hip_lag"
+    if _not_risen(records):
+        return "not_risen"
     return "other"

@@ -94,3 +94,16 @@ def test_backward_forward_and_side_endings():
     assert classify(forward, "aborted") == "hip_lag"
     assert classify([_rec(roll=85, height=0.1)] * 10, "aborted") == "side_not_resolved"
     assert classify([_rec()] * 10, "fell_after_standing") == "residual_momentum"
+
+
+def test_a_push_begun_before_the_torso_rose_is_not_risen_and_one_begun_after_is_other():
+    """not_risen: PushingWithArmsFromGround began above 70 deg pitch and the attempt ended forwards;
+    the same ending after a push begun at 65 deg names no mode (other)."""
+    def attempt(push_start_pitch):
+        rising = [_rec(pitch=p, motion="front_fast", keyframe="ArmPushing_4") for p in np.linspace(140, push_start_pitch, 20)]
+        pushing = [_rec(pitch=p, motion="front_fast", keyframe="PushingWithArmsFromGround_5")
+                   for p in np.linspace(push_start_pitch, 80, 20)]
+        return rising + pushing
+    assert classify(attempt(100), "aborted") == "not_risen"
+    assert classify(attempt(65), "aborted") == "other"
+    assert classify(attempt(100)[:20], "aborted") == "other"  # never reached the push

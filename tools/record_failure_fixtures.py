@@ -2,8 +2,8 @@
 tests replay). Run from the repository: `python tools/record_failure_fixtures.py`.
 
 Each case is a trial (a scenario, a seed, a profile, sometimes a joint made to fail the way the
-class describes) and the class its first failed attempt is recorded for. Lab cases search seeds
-from 9000 for the first whose first attempt failed with that class. A fixture holds that
+class describes) and the class its first failed attempt is recorded for. Searched cases take
+seeds from 9000 and record the first attempt that failed with that class. A fixture holds that
 attempt's frames as the classifier reads them (getup_core.failures.Record), in float32.
 """
 from __future__ import annotations
@@ -51,8 +51,9 @@ def _record(spec, ablate=(), condition=None, first_motion=None):
     return result, recs, times
 
 
-def _window(result, recs, times):
-    a = next(x for x in result["attempt_outcomes"] if x["outcome"] != "stood")
+def _window(result, recs, times, cls=None):
+    """The first failed attempt (of class `cls` if given) and its records."""
+    a = next(x for x in result["attempt_outcomes"] if x["outcome"] != "stood" and cls in (None, x.get("failure_class")))
     w = [r for r, t in zip(recs, times) if a["start"] - 1e-6 <= t <= a["end"] + 1e-6]
     return a, w
 
@@ -110,14 +111,22 @@ def main() -> int:
             print(f"{name}: classified {a.get('failure_class')}, not {expected}: not saved", file=sys.stderr)
             continue
         _save(name, expected, {**kw, "ablate": list(ablate), "fault": cond is not None, "first_motion": first}, a, w)
-    for expected, scenario in (("hip_lag", "front"), ("other", "front"), ("tipped_back", "back")):
+    # searched cases: the first attempt of the class in seeds from 9000 (lab: the calibration's
+    # robots with the conditions off; other: a dr front robot that rose in time, with every method)
+    searched = [("lab_hip_lag", "hip_lag", "front", "lab", ("conditions",)),
+                ("lab_not_risen", "not_risen", "front", "lab", ("conditions",)),
+                ("dr_other", "other", "front", "dr", ()),
+                ("lab_tipped_back", "tipped_back", "back", "lab", ("conditions",))]
+    for name, expected, scenario, profile, ablate in searched:
         for seed in range(9000, 9100):
-            spec = TrialSpec(scenario=scenario, seed=seed, profile="lab")
-            result, recs, times = _record(spec, ("conditions",))
-            if result["failure_class"] == expected:
-                a, w = _window(result, recs, times)
-                _save(f"lab_{expected}", expected, dict(scenario=scenario, seed=seed, profile="lab", ablate=["conditions"]), a, w)
+            spec = TrialSpec(scenario=scenario, seed=seed, profile=profile)
+            result, recs, times = _record(spec, ablate)
+            if any(a.get("failure_class") == expected for a in result["attempt_outcomes"]):
+                a, w = _window(result, recs, times, expected)
+                _save(name, expected, dict(scenario=scenario, seed=seed, profile=profile, ablate=list(ablate)), a, w)
                 break
+        else:
+            print(f"{name}: no {profile} {scenario} attempt of class {expected} in seeds 9000-9099", file=sys.stderr)
     return 0
 
 
