@@ -33,9 +33,10 @@ def scan(seed: int) -> list:
     for _, options in ENGINES:
         trace = Trace()
         r = run_trial(TrialSpec(scenario="front", seed=seed, profile="lab"), options, trace=trace, max_seconds=9.0)
-        first = np.array(trace.attempt) == 1
-        lag = np.abs(np.array(trace.hyp_lag, dtype=float))[first]
         outcome = r["attempt_outcomes"][0]
+        t = np.array(trace.t, dtype=float)
+        first = (t >= outcome["start"] - 1e-6) & (t <= outcome["end"] + 1e-6)  # the judge's window, as the classifier's
+        lag = np.abs(np.array(trace.hyp_lag, dtype=float))[first]
         row += [outcome["outcome"], outcome.get("failure_class") or "-", round(float(lag.max()), 1) if lag.size else 0.0]
     return row
 
