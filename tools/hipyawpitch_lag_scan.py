@@ -5,8 +5,10 @@ that fail are the ones that lag (issue 9 item 6, docs/calibration.md "Figure 6.1
     .venv/bin/python tools/hipyawpitch_lag_scan.py --seed 9000 --trials 40 --workers 2
 
 One line per seed: seed, then for the methods-off engine (the calibration's) and the full engine
-each the first attempt's outcome, its failure class and the largest |HipYawPitch request - angle|
-[deg] during it (the trace's hyp_lag, as figure 6.1 plots it). Judged by ground truth.
+each the first attempt's outcome, its failure class, the largest |HipYawPitch request - angle|
+[deg] during it (the trace's hyp_lag, as figure 6.1 plots it) and the true torso pitch [deg] when
+PushingWithArmsFromGround began (what separates the methods-off attempts that stand from the
+not_risen ones, docs/calibration.md; - if it never began). Judged by ground truth.
 """
 from __future__ import annotations
 
@@ -37,7 +39,9 @@ def scan(seed: int) -> list:
         t = np.array(trace.t, dtype=float)
         first = (t >= outcome["start"] - 1e-6) & (t <= outcome["end"] + 1e-6)  # the judge's window, as the classifier's
         lag = np.abs(np.array(trace.hyp_lag, dtype=float))[first]
-        row += [outcome["outcome"], outcome.get("failure_class") or "-", round(float(lag.max()), 1) if lag.size else 0.0]
+        push = [i for i in np.flatnonzero(first) if (trace.keyframe_name[i] or "").startswith("PushingWithArmsFromGround")]
+        push_pitch = round(float(trace.pitch_true[push[0]]), 1) if push else "-"
+        row += [outcome["outcome"], outcome.get("failure_class") or "-", round(float(lag.max()), 1) if lag.size else 0.0, push_pitch]
     return row
 
 
@@ -47,7 +51,7 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=40)
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    print("seed", *(f"{name}: outcome class peak_lag_deg" for name, _ in ENGINES), sep=" | ")
+    print("seed", *(f"{name}: outcome class peak_lag_deg push_pitch_deg" for name, _ in ENGINES), sep=" | ")
     with mp.get_context("spawn").Pool(args.workers) as pool:  # as evaluate's: no forked Bullet state
         for row in pool.imap(scan, range(args.seed, args.seed + args.trials)):
             print(*row, flush=True)
