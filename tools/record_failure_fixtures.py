@@ -89,12 +89,12 @@ def main() -> int:
     from services.sim.factory import TrialSpec
 
     # (name, class, trial, ablate, joint fault, first motion): the pushed robot falls after standing;
-    # blocked hips leave it on its side; a blocked knee; a weak arm that cannot push (front) or get
+    # the upper arm and upper leg that roll it off its side blocked leave it there; a blocked knee; a weak arm that cannot push (front) or get
     # behind the back in time after a dive (back straight away, the thesis's demo day one)
     forced = [
         ("residual_momentum", "residual_momentum", dict(scenario="back", seed=1000, pushes=((6.2, "back", 6.0),)), (), None, None),
         ("side_not_resolved", "side_not_resolved", dict(scenario="side-right", seed=1000), (),
-         _blocked("LHipRoll", "RHipRoll", "LHipPitch", "RHipPitch"), None),
+         _blocked("LShoulderPitch", "LHipPitch"), None),
         ("stuck_joint", "stuck_joint", dict(scenario="back", seed=1000), (), _blocked("RKneePitch"), None),
         ("arm_not_forward", "arm_not_forward", dict(scenario="front", seed=1000), (), _weak("LShoulderPitch", 0.15), None),
         ("arm_caught", "arm_caught", dict(scenario="back-arm-stretched", seed=1000), ("conditions",),
