@@ -79,6 +79,13 @@ class Attempt:
                 "stand_from": None if self.stand_from is None else round(self.stand_from, 3)}
 
 
+def in_attempt(t: float, attempt: dict) -> bool:
+    """Whether trial time `t` lies in `attempt` (an `outcomes()` entry; start and end inclusive,
+    within their 3-decimal rounding): the one way frames are assigned to an attempt (the failure
+    classifier's window, the tools' per-attempt figures)."""
+    return attempt["start"] - 1e-6 <= t <= attempt["end"] + 1e-6
+
+
 class Judge:
     """Feed `step(truth, status)` once per frame; `done` says when the trial is decided."""
 

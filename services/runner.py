@@ -13,7 +13,7 @@ from pathlib import Path
 from getup_core.compensation import lag
 from getup_core.failures import Record, classify
 from getup_core.joints import INDEX
-from getup_core.judging import Judge, JudgeConfig
+from getup_core.judging import Judge, JudgeConfig, in_attempt
 
 from .sim import scenarios as S
 from .engine_setup import ABLATIONS, EngineOptions, load_engine  # noqa: F401  (re-exported)
@@ -74,7 +74,7 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
         outcomes = judge.outcomes()
         for a in outcomes:
             if a["outcome"] != "stood":
-                window = [r for r, t in zip(records, times) if a["start"] - 1e-6 <= t <= a["end"] + 1e-6]
+                window = [r for r, t in zip(records, times) if in_attempt(t, a)]
                 a["failure_class"] = classify(window, a["outcome"])
         gt = sim.ground_truth()
         success = judge.success

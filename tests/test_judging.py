@@ -146,3 +146,10 @@ def test_recorded_trials_get_their_outcomes(recorded):
     assert first["outcome"] == "fell_after_standing" and first["failure_class"] == "residual_momentum"
     assert pushed["first_attempt_success"] is False
     assert len(pushed["attempt_outcomes"]) >= 2, "the robot got up again after the push: a new attempt"
+
+
+def test_a_frame_belongs_to_an_attempt_from_its_start_to_its_end_inclusive():
+    from getup_core.judging import in_attempt
+    a = {"start": 0.31, "end": 3.93}
+    assert in_attempt(0.31, a) and in_attempt(3.93, a) and in_attempt(2.0, a)
+    assert not in_attempt(0.30, a) and not in_attempt(3.94, a)

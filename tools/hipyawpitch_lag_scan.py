@@ -21,6 +21,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from getup_core.failures import PUSH_KEYFRAME  # noqa: E402
+from getup_core.judging import in_attempt  # noqa: E402
 from services.runner import EngineOptions, run_trial  # noqa: E402
 from services.sim.factory import TrialSpec  # noqa: E402
 from services.trace import Trace  # noqa: E402
@@ -36,10 +38,9 @@ def scan(seed: int) -> list:
         trace = Trace()
         r = run_trial(TrialSpec(scenario="front", seed=seed, profile="lab"), options, trace=trace, max_seconds=9.0)
         outcome = r["attempt_outcomes"][0]
-        t = np.array(trace.t, dtype=float)
-        first = (t >= outcome["start"] - 1e-6) & (t <= outcome["end"] + 1e-6)  # the judge's window, as the classifier's
-        lag = np.abs(np.array(trace.hyp_lag, dtype=float))[first]
-        push = [i for i in np.flatnonzero(first) if (trace.keyframe_name[i] or "").startswith("PushingWithArmsFromGround")]
+        first = [i for i, t in enumerate(trace.t) if in_attempt(t, outcome)]  # the classifier's window
+        lag = np.abs(np.array(trace.hyp_lag, dtype=float)[first])
+        push = [i for i in first if (trace.keyframe_name[i] or "").startswith(PUSH_KEYFRAME)]
         push_pitch = round(float(trace.pitch_true[push[0]]), 1) if push else "-"
         row += [outcome["outcome"], outcome.get("failure_class") or "-", round(float(lag.max()), 1) if lag.size else 0.0, push_pitch]
     return row

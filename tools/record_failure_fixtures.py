@@ -18,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from getup_core.joints import INDEX  # noqa: E402
+from getup_core.judging import in_attempt  # noqa: E402
 
 OUT = ROOT / "tests" / "data" / "failures"
 
@@ -54,7 +55,7 @@ def _record(spec, ablate=(), condition=None, first_motion=None):
 def _window(result, recs, times, cls=None):
     """The first failed attempt (of class `cls` if given) and its records."""
     a = next(x for x in result["attempt_outcomes"] if x["outcome"] != "stood" and cls in (None, x.get("failure_class")))
-    w = [r for r, t in zip(recs, times) if a["start"] - 1e-6 <= t <= a["end"] + 1e-6]
+    w = [r for r, t in zip(recs, times) if in_attempt(t, a)]
     return a, w
 
 
@@ -89,8 +90,9 @@ def main() -> int:
     from services.sim.factory import TrialSpec
 
     # (name, class, trial, ablate, joint fault, first motion): the pushed robot falls after standing;
-    # the upper arm and upper leg that roll it off its side blocked leave it there; a blocked knee; a weak arm that cannot push (front) or get
-    # behind the back in time after a dive (back straight away, the thesis's demo day one)
+    # blocking the upper arm and upper leg that roll it off its side leaves it there; a blocked knee;
+    # a weak arm that cannot push (front) or get behind the back in time after a dive (back straight
+    # away, the thesis's demo day one)
     forced = [
         ("residual_momentum", "residual_momentum", dict(scenario="back", seed=1000, pushes=((6.2, "back", 6.0),)), (), None, None),
         ("side_not_resolved", "side_not_resolved", dict(scenario="side-right", seed=1000), (),
