@@ -7,7 +7,10 @@ abort:
   roll: [-90.0, 90.0]
 keyframes:
 - name: recover
-  duration: 0.2
+  # 0.1 s (B-Human 0.4, here 0.2 until 2026-12-21): the robot lies still here; at the 2.5 ms step the
+  # back's median time_to_stand was 4.05 s, over the 4.0 s bound, and a shorter recover cost no
+  # tuning seed 7000+ its stand (docs/methods.md, "The back's recover")
+  duration: 0.1
   head: [0.0, 0.0]
   left_arm: [90.0, 76.0, 0.0, -2.0, -90.0, 0.0]
   right_arm: [90.0, -76.0, 0.0, 2.0, 90.0, 0.0]

@@ -176,14 +176,14 @@ def test_dead_band_is_free_inside_and_engaged_at_the_edge_under_an_outward_load(
     assert np.all(v > 0.0)
 
 
-def _gear_gaps_during_back_getup(solver):
+def _gear_gaps_during_back_getup(solver, physics_step=0.005):
     """Max HipYawPitch gear residual [deg] and boosted physics steps over a back get-up in lockstep."""
     from services.runner import load_engine
     from services.sim import scenarios as S
     from services.sim.factory import TrialSpec, build
 
     engine = load_engine()
-    sim, start, _ = build(TrialSpec(scenario="back", seed=0, solver=solver))
+    sim, start, _ = build(TrialSpec(scenario="back", seed=0, solver=solver, physics_step=physics_step))
     try:
         f = sim.step(JointRequest(start.pose, S.get("back").hold))
         worst = 0.0
@@ -198,7 +198,9 @@ def _gear_gaps_during_back_getup(solver):
 
 def test_adaptive_sweeps_keep_the_hip_yaw_pitch_gear_closed_during_a_get_up():
     """The default solver adds non-contact sweeps while the gear is open; one fixed sweep leaves it
-    open about three times as far on the same get-up (0.7 against 1.9 deg when written)."""
+    open about three times as far on the same get-up (0.7 against 1.9 deg when written). At the 5 ms
+    step that `--physics-step 0.005` still offers: at the default 2.5 ms this get-up keeps the gear
+    within the tolerance without a boost (test_the_gear_stays_closed_at_the_default_step)."""
     from services.sim.simulator import GEAR_TOLERANCE_DEG
 
     adaptive, boosted, steps = _gear_gaps_during_back_getup(None)
@@ -207,6 +209,11 @@ def test_adaptive_sweeps_keep_the_hip_yaw_pitch_gear_closed_during_a_get_up():
     assert fixed_boosted == 0
     assert adaptive < 1.2
     assert fixed > 2 * adaptive and fixed > 2 * GEAR_TOLERANCE_DEG
+
+
+def test_the_gear_stays_closed_at_the_default_step():
+    adaptive, boosted, steps = _gear_gaps_during_back_getup(None, physics_step=None)
+    assert adaptive < 1.2 and boosted < steps / 2
 
 
 _vec = st.lists(st.floats(-5.0, 5.0), min_size=N_MOTORS, max_size=N_MOTORS).map(np.array)

@@ -33,12 +33,12 @@ def test_a_lab_robot_stands_with_the_methods_and_fails_without_them():
     assert off["attempt_outcomes"][0]["failure_class"] is not None
 
 
-@pytest.mark.parametrize("seed, rescue", [(7156, "ArmPush_16"), (7100, "ReSwing_13c")])
+@pytest.mark.parametrize("seed, rescue", [(7107, "ArmPush_16"), (7101, "ReSwing_13c")])
 def test_the_backs_rescues_lift_a_trunk_that_leans_back_on_a_downhill(seed, rescue):
-    """Two `lab` robots on the 2.1 deg downhill (tuning seeds) whose trunk leans back: in 7156 it
-    sits still after Splitt_15's wait and the elbows push it forward (ArmPush_16); in 7100 it rolls
+    """Two `lab` robots on the 2.1 deg downhill (tuning seeds) whose trunk leans back: in 7107 it
+    sits still after Splitt_15's wait and the elbows push it forward (ArmPush_16); in 7101 it rolls
     back onto weak elbows in ArmPushing_13 and the legs swing again (ReSwing_13c; docs/methods.md
-    traces both rescues). Both stand on the first attempt, judged by ground truth, and the rescue
+    traces both rescues; the seeds were 7156 and 7100 at the 5 ms step). Both stand on the first attempt, judged by ground truth, and the rescue
     ran in it."""
     from services.trace import Trace
 

@@ -164,7 +164,7 @@ class Actuators:
     """State and per-substep law of the 25 motors."""
 
     def __init__(self, params: ActuatorParams, cond: Condition, frame_dt: float = 0.01,
-                 physics_step: float = 0.005) -> None:
+                 physics_step: float = 0.0025) -> None:
         self.p = params
         self.frame_dt = frame_dt
         self.delay_frames = TRANSPORT_DELAY_FRAMES + int(cond.extra_delay_frames)

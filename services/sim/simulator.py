@@ -4,9 +4,10 @@
 the actuator law applied in each), and returns the SensorFrame the robot measured. The
 ground truth (`ground_truth()`) is for evaluation only; the controller never sees it.
 
-Physics settings (docs/physics.md, "Physics step"): a 5 ms step, two substeps per 10 ms frame, 50
-solver iterations. The non-contact constraints (motors, the HipYawPitch gear, joint limits) get
-one sweep per iteration, and three while the gear's residual is above GEAR_TOLERANCE_DEG: the
+Physics settings (docs/physics.md, "Physics step"): a 2.5 ms step, four substeps per 10 ms frame,
+50 solver iterations (at 5 ms the front's arm push depended on the step; docs/calibration.md).
+The non-contact constraints (motors, the HipYawPitch gear, joint limits) get one sweep per
+iteration, and three while the gear's residual is above GEAR_TOLERANCE_DEG: the
 residual is the solver's own error signal (the two HipYawPitch joints are one motor), so the
 extra work is spent where the solution is off, and the gear stays within about 1 deg. 50
 iterations, not Bullet's cheaper 15, because at 15 the campaigns' rates moved with the physics
@@ -38,7 +39,7 @@ from .profiles import Condition
 from .sensors import SensorModel, fsr_box, fsr_split
 from .world import CHEST_OFFSET, World
 
-PHYSICS_STEP = 0.005
+PHYSICS_STEP = 0.0025  # the front's rates agree with 2 ms and 1 ms steps here, not at 5 ms
 SOLVER_ITERATIONS = 50  # converged: the rates agree with 2 ms and 1 ms steps (docs/calibration.md)
 # Bullet's numNonContactInnerIterations (sweeps over motors, gear, joint limits per iteration),
 # adapted to the HipYawPitch gear residual: BOOST_INNER_ITERATIONS for BOOST_STEPS physics steps
