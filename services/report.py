@@ -142,12 +142,12 @@ PRESETS: dict[str, tuple[PresetRow, ...]] = {
         PresetRow("front, --solver 50,3", "front", "lab", "validation", "-", ABLATED, solver=(50, 3)),
         PresetRow("front, --physics-step 0.002", "front", "lab", "validation", "-", ABLATED, physics_step=0.002),
         PresetRow("front, --physics-step 0.001", "front", "lab", "validation", "-", ABLATED, physics_step=0.001),
-        PresetRow("front, --solver 15, the old default", "front", "lab", "validation", "-", ABLATED, solver=(15, None)),
+        PresetRow("front, --physics-step 0.005, the old default", "front", "lab", "validation", "-", ABLATED, physics_step=0.005),
         PresetRow("back, default numerics", "back", "lab", "validation", "-", ABLATED),
         PresetRow("back, --solver 50,3", "back", "lab", "validation", "-", ABLATED, solver=(50, 3)),
         PresetRow("back, --physics-step 0.002", "back", "lab", "validation", "-", ABLATED, physics_step=0.002),
         PresetRow("back, --physics-step 0.001", "back", "lab", "validation", "-", ABLATED, physics_step=0.001),
-        PresetRow("back, --solver 15, the old default", "back", "lab", "validation", "-", ABLATED, solver=(15, None)),
+        PresetRow("back, --physics-step 0.005, the old default", "back", "lab", "validation", "-", ABLATED, physics_step=0.005),
     ),
 }
 PRESET_DEFAULTS = {"calibration": (100, 9000), "numerics": (40, 9000), "methods": (100, 9000)}
