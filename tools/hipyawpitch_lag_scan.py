@@ -36,7 +36,8 @@ def scan(seed: int) -> list:
     row: list = [seed]
     for _, options in ENGINES:
         trace = Trace()
-        r = run_trial(TrialSpec(scenario="front", seed=seed, profile="lab"), options, trace=trace, max_seconds=9.0)
+        # the campaigns' trial time (not a shorter cap): a slow attempt that stands is not cut off
+        r = run_trial(TrialSpec(scenario="front", seed=seed, profile="lab"), options, trace=trace)
         outcome = r["attempt_outcomes"][0]
         first = [i for i, t in enumerate(trace.t) if in_attempt(t, outcome)]  # the classifier's window
         lag = np.abs(np.array(trace.hyp_lag, dtype=float)[first])
