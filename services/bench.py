@@ -193,7 +193,9 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
 
 
 def bench_physics(seconds: float = 4.0, seeds: tuple[int, ...] = (3, 4, 5)) -> dict:
-    """Why the physics step is 5 ms: the same lying and falling trials at 2, 5 and 10 ms.
+    """The same lying and falling trials at 2, 5 and 10 ms: the contact chatter behind the choice of
+    5 ms before issue 9 (the default is 2.5 ms since 2026-12-21, for the calibration's numerics;
+    docs/physics.md, "Physics step").
 
     'chatter' is the largest per-joint RMS joint velocity [rad/s] over the last 3 s, while the
     robot lies (or has fallen) and holds its pose: an honest contact model keeps it near zero.

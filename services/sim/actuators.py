@@ -160,11 +160,17 @@ class ActuatorParams:
         )
 
 
+# The physics step [s], the simulator's default (services/sim/simulator.py re-exports it): here because
+# the servo law runs once per step and its load filter is set from it. 2.5 ms since 2026-12-21: at 5 ms
+# the front's methods-off rate depended on the step (docs/physics.md, "Physics step").
+PHYSICS_STEP = 0.0025
+
+
 class Actuators:
     """State and per-substep law of the 25 motors."""
 
     def __init__(self, params: ActuatorParams, cond: Condition, frame_dt: float = 0.01,
-                 physics_step: float = 0.0025) -> None:
+                 physics_step: float = PHYSICS_STEP) -> None:
         self.p = params
         self.frame_dt = frame_dt
         self.delay_frames = TRANSPORT_DELAY_FRAMES + int(cond.extra_delay_frames)

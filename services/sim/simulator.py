@@ -34,12 +34,11 @@ from getup_core.messages import FRAME_SECONDS, GroundTruth, JointRequest, Sensor
 from .. import figures as F
 from . import quiet_stdout
 from . import urdf_gen
-from .actuators import ActuatorParams, Actuators
+from .actuators import PHYSICS_STEP, ActuatorParams, Actuators  # noqa: F401  (PHYSICS_STEP re-exported)
 from .profiles import Condition
 from .sensors import SensorModel, fsr_box, fsr_split
 from .world import CHEST_OFFSET, World
 
-PHYSICS_STEP = 0.0025  # the front's rates agree with 2 ms and 1 ms steps here, not at 5 ms
 SOLVER_ITERATIONS = 50  # converged: the rates agree with 2 ms and 1 ms steps (docs/calibration.md)
 # Bullet's numNonContactInnerIterations (sweeps over motors, gear, joint limits per iteration),
 # adapted to the HipYawPitch gear residual: BOOST_INNER_ITERATIONS for BOOST_STEPS physics steps
