@@ -183,19 +183,49 @@ def up_from_angles(pitch: float, roll: float) -> np.ndarray:
 SUPPORT_TOLERANCE_M = 0.03  # sole corners this close to the lowest one span the support rectangle
 
 
+HEADING_BLEND = (0.6, 0.8)  # |torso x . up| over which the frame's x turns from the torso's to the feet's
+
+
+def _flat_unit(v: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """v projected onto the plane normal to the unit vector u, normalised."""
+    v = v - float(v @ u) * u
+    return v / math.sqrt(float(v @ v))
+
+
+def heading(corners: np.ndarray, u: np.ndarray, forward: np.ndarray) -> np.ndarray:
+    """The ground-parallel x of CoM_foot's frame: `forward` (the torso's x) flattened while the
+    torso is upright-ish, the feet's mean heading (toe minus heel corners) once the torso tilts
+    far. Why: the flattened torso x shrinks to nothing as the torso nears lying (on the back with
+    the feet planted, the torso's x points up), so a degree of tilt error turned the frame by
+    many degrees and moved CoM_foot sideways by up to 10 mm; the feet's heading stays defined
+    whenever they are the support. Blended linearly over HEADING_BLEND (torso tilted 37-53 deg
+    from upright), so the frame never jumps; upright (sitting, the split, standing) it is the
+    torso's, as the setpoints were measured."""
+    c = abs(float(forward @ u)) / math.sqrt(float(forward @ forward))
+    lo, hi = HEADING_BLEND
+    w = min(1.0, max(0.0, (c - lo) / (hi - lo)))
+    if w == 0.0:
+        return _flat_unit(forward, u)
+    feet = corners[0] + corners[1] - corners[2] - corners[3] + corners[4] + corners[5] - corners[6] - corners[7]
+    x = (1.0 - w) * _flat_unit(forward, u) + w * _flat_unit(feet, u) if w < 1.0 else _flat_unit(feet, u)
+    return x / math.sqrt(float(x @ x))
+
+
 def com_foot(com: np.ndarray, corners: np.ndarray, up: np.ndarray, forward: np.ndarray,
              tolerance: float = SUPPORT_TOLERANCE_M) -> np.ndarray:
     """CoM_foot [mm] (x forward, y left): the CoM projected onto the ground plane minus the centre
-    of the support rectangle, in a ground-parallel frame whose x is `forward` flattened.
+    of the support rectangle, in a ground-parallel frame whose x is `heading()`: `forward` (the
+    torso's x) flattened, turning to the feet's heading as the torso nears lying.
 
     All inputs share one frame: the torso frame with `up` from the IMU (the controller), or the
-    world with up = z (the simulator's truth). The support rectangle is the bounding box of the
-    sole corners within `tolerance` of the lowest one (both soles when both feet are down, one
-    when the other is lifted), as in B-Human's 2019 engine with a tighter band.
+    world with up = z (the simulator's truth). `corners` are the 8 sole corners, left foot first,
+    each foot's two front corners, then its two rear ones (BodyModel.sole). The support
+    rectangle is the bounding box of the sole corners within `tolerance` of the lowest one (both
+    soles when both feet are down, one when the other is lifted), as in B-Human's 2019 engine
+    with a tighter band.
     """
     u = up / math.sqrt(float(up @ up))
-    x = forward - float(forward @ u) * u
-    x = x / math.sqrt(float(x @ x))
+    x = heading(corners, u, forward)
     y = np.array([u[1] * x[2] - u[2] * x[1], u[2] * x[0] - u[0] * x[2], u[0] * x[1] - u[1] * x[0]])
     B = np.array((x, y, u)).T.copy()  # C order, as np.stack gave: the same rounding in the products
     pts = corners @ B
