@@ -199,15 +199,21 @@ def heading(corners: np.ndarray, u: np.ndarray, forward: np.ndarray) -> np.ndarr
     the feet planted, the torso's x points up), so a degree of tilt error turned the frame by
     many degrees and moved CoM_foot sideways by up to 10 mm; the feet's heading stays defined
     whenever they are the support. Blended linearly over HEADING_BLEND (torso tilted 37-53 deg
-    from upright), so the frame never jumps; upright (sitting, the split, standing) it is the
-    torso's, as the setpoints were measured."""
+    from upright, where the two headings agree), so the frame does not jump; upright (sitting,
+    the split, standing) it is the torso's, as the setpoints were measured. With the head below
+    the hips (tilted beyond 90 deg) the two point opposite ways and cannot be blended: the nearer
+    end of the blend is taken, a switch only in states where no balancer acts."""
     c = abs(float(forward @ u)) / math.sqrt(float(forward @ forward))
     lo, hi = HEADING_BLEND
     w = min(1.0, max(0.0, (c - lo) / (hi - lo)))
+    torso = _flat_unit(forward, u)
     if w == 0.0:
-        return _flat_unit(forward, u)
-    feet = corners[0] + corners[1] - corners[2] - corners[3] + corners[4] + corners[5] - corners[6] - corners[7]
-    x = (1.0 - w) * _flat_unit(forward, u) + w * _flat_unit(feet, u) if w < 1.0 else _flat_unit(feet, u)
+        return torso
+    feet = _flat_unit(corners[0] + corners[1] - corners[2] - corners[3]
+                      + corners[4] + corners[5] - corners[6] - corners[7], u)
+    if w == 1.0 or float(torso @ feet) < 0.0:
+        return feet if w >= 0.5 else torso
+    x = (1.0 - w) * torso + w * feet
     return x / math.sqrt(float(x @ x))
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from getup_core.joints import INDEX, N_MOTORS
-from getup_core.kinematics import BodyModel, com_foot, measured_com_foot, up_from_angles
+from getup_core.kinematics import HEADING_BLEND, BodyModel, com_foot, heading, measured_com_foot, up_from_angles
 from getup_core.imu_fusion import angles_from_up
 from services import figures as F
 
@@ -48,6 +48,49 @@ def test_com_foot_is_frame_independent_and_follows_a_lifted_foot():
     assert one[1] == pytest.approx(1000 * (com[1] - left_centre_y))
 
 
+def _rot(axis: np.ndarray, a: float) -> np.ndarray:
+    k = axis / np.linalg.norm(axis)
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+
+def test_com_foot_frame_follows_the_feet_when_the_torso_nears_lying():
+    """Lying with the feet planted, the torso's x points nearly along the floor normal: its flattened
+    direction is undefined, so CoM_foot's x must be the feet's heading, and a 1 deg error in up
+    must move CoM_foot by about a millimetre, not by the frame's turn."""
+    q = np.zeros(N_MOTORS)
+    for side in "LR":  # the soles at right angles to the trunk: on the floor, the torso lies
+        q[INDEX[side + "HipPitch"]] = math.radians(-88)
+        q[INDEX[side + "KneePitch"]] = math.radians(60)
+        q[INDEX[side + "AnklePitch"]] = math.radians(-60)
+    com, corners = BODY.com_and_soles(q)
+    n = np.cross(corners[1] - corners[0], corners[2] - corners[0])
+    up = n / np.linalg.norm(n) * np.sign(n @ (com - corners[0]))  # the soles' normal, towards the body
+    x = np.array([1.0, 0.0, 0.0])
+    assert abs(float(x @ up)) > HEADING_BLEND[1]  # this torso counts as lying
+    feet = corners[0] + corners[1] - corners[2] - corners[3] + corners[4] + corners[5] - corners[6] - corners[7]
+    feet = feet - (feet @ up) * up
+    assert heading(corners, up, x) == pytest.approx(feet / np.linalg.norm(feet), abs=1e-9)
+    base = com_foot(com, corners, up, x)
+    for axis in (np.array([1.0, 0, 0]), np.array([0, 1.0, 0]), np.array([0, 0, 1.0])):
+        tilted = _rot(axis, math.radians(1.0)) @ up
+        assert np.hypot(*(com_foot(com, corners, tilted, x) - base)) < 4.0
+    # upright (below the blend) the frame is the torso's x flattened, as the setpoints were taken
+    up_upright = np.array([0.0, 0.0, 1.0])
+    assert heading(corners, up_upright, x) == pytest.approx(x, abs=1e-12)
+    # where the torso's and the feet's headings agree the blend is continuous: a small change of
+    # tilt inside it turns the frame a little; where they are opposed (head below the hips) the
+    # nearer end is taken, never their cancelling sum
+    c = HEADING_BLEND[0] + 0.25 * (HEADING_BLEND[1] - HEADING_BLEND[0])  # the torso's end is nearer
+    u1, u2 = (np.array([v, 0.0, math.sqrt(1 - v * v)]) for v in (c, c + 1e-4))
+    h1 = heading(corners, u1, -x)
+    assert float(h1 @ heading(corners, u1, x)) < 0  # -x agrees with these feet, x opposes them: x's own
+    assert np.linalg.norm(h1 - heading(corners, u2, -x)) < 1e-2
+    for v in (c - 0.01, c + 0.01):
+        u = np.array([v, 0.0, math.sqrt(1 - v * v)])
+        assert abs(float(np.linalg.norm(heading(corners, u, x))) - 1.0) < 1e-9
+
+
 def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
     """Both soles on the ground: with the true torso orientation the kinematics is within 3 mm of
     Bullet's truth; with the IMU's fused angles the tilt error adds to it, which the engine's feet
@@ -68,6 +111,17 @@ def test_kinematics_against_the_simulators_ground_truth_along_a_get_up():
     assert float(np.percentile(feet, 95)) < float(np.percentile(fused, 95)) / 2
     # The engine's estimate (the feet reference) within 3 mm on nearly every flat-soles frame.
     assert float(np.mean(e["feet_reference"][flat] <= 3.0)) >= 0.95
+
+
+def test_feet_reference_within_3_mm_along_the_back_get_up():
+    """The back get-up lies on its back with the feet planted (ErrorPhase_1/12) before it sits
+    up: there the feet's heading keeps CoM_foot within 3 mm on 95 % of the flat-soles frames."""
+    from services.bench_kinematics import com_foot_errors
+
+    e = com_foot_errors("back", seed=0)
+    flat = e["spread"] <= 0.005
+    assert flat.sum() > 200
+    assert float(np.percentile(e["feet_reference"][flat], 95)) <= 3.0
 
 
 def test_the_controller_side_never_loads_the_simulator():
