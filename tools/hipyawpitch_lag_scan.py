@@ -3,6 +3,10 @@ seed: where the thesis's figure 6.1 lag (15-20 deg under load) occurs, and wheth
 that fail are the ones that lag (issue 9 item 6, docs/calibration.md "Figure 6.1").
 
     .venv/bin/python tools/hipyawpitch_lag_scan.py --seed 9000 --trials 40 --workers 2
+    .venv/bin/python tools/hipyawpitch_lag_scan.py --seed 9000 --trials 100 --no-aborts
+
+`--no-aborts`: both engines never abort, so a failing attempt goes on until the robot has fallen
+(how large the lag grows once an attempt continues past its abort bound).
 
 One line per seed: seed, then for the methods-off engine (the calibration's) and the full engine
 each the first attempt's outcome, its failure class, the largest |HipYawPitch request - angle|
@@ -13,6 +17,8 @@ not_risen ones, docs/calibration.md; - if it never began). Judged by ground trut
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import functools
 import multiprocessing as mp
 import sys
 from pathlib import Path
@@ -31,10 +37,11 @@ ENGINES = (("methods off", EngineOptions(ablate=("balancer", "compensation", "co
            ("methods on", EngineOptions()))
 
 
-def scan(seed: int) -> list:
+def scan(seed: int, aborts: bool = True) -> list:
     """The seed's row: per engine, the first attempt's outcome, failure class and peak lag."""
     row: list = [seed]
     for _, options in ENGINES:
+        options = dataclasses.replace(options, aborts=aborts)
         trace = Trace()
         # the campaigns' trial time (not a shorter cap): a slow attempt that stands is not cut off
         r = run_trial(TrialSpec(scenario="front", seed=seed, profile="lab"), options, trace=trace)
@@ -52,10 +59,11 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=9000)
     ap.add_argument("--trials", type=int, default=40)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--no-aborts", action="store_true", help="both engines never abort")
     args = ap.parse_args()
     print("seed", *(f"{name}: outcome class peak_lag_deg push_pitch_deg" for name, _ in ENGINES), sep=" | ")
     with mp.get_context("spawn").Pool(args.workers) as pool:  # as evaluate's: no forked Bullet state
-        for row in pool.imap(scan, range(args.seed, args.seed + args.trials)):
+        for row in pool.imap(functools.partial(scan, aborts=not args.no_aborts), range(args.seed, args.seed + args.trials)):
             print(*row, flush=True)
 
 
