@@ -29,11 +29,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from getup_core.failures import PUSH_KEYFRAME  # noqa: E402
 from getup_core.judging import in_attempt  # noqa: E402
-from services.runner import EngineOptions, run_trial  # noqa: E402
+from services.runner import ABLATIONS, EngineOptions, run_trial  # noqa: E402
 from services.sim.factory import TrialSpec  # noqa: E402
 from services.trace import Trace  # noqa: E402
 
-ENGINES = (("methods off", EngineOptions(ablate=("balancer", "compensation", "conditions"))),
+ENGINES = (("methods off", EngineOptions(ablate=ABLATIONS)),
            ("methods on", EngineOptions()))
 
 
