@@ -125,6 +125,8 @@ class BodyModel:
         z = -float(fig["kinematic_lengths"]["FootHeight"])
         xs = (float(sole["toe_offset_x"]), float(sole["heel_offset_x"]))
         ys = (float(sole["inner_edge_y"]), float(sole["outer_edge_y"]))
+        # corner order per foot: toe-inner, toe-outer, heel-inner, heel-outer (x outer loop); `heading`
+        # takes the toes minus the heels from this order (corners 0+1-2-3 of each foot)
         left = np.array([[x, y, z] for x in xs for y in ys])
         right = left * np.array([1.0, -1.0, 1.0])
         return cls(joints=tuple(tuple(ch) for ch in chains), motor=motor, valid=valid, origin=origin, K=K,

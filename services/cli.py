@@ -215,6 +215,8 @@ def cmd_run(args) -> int:
 
     spec = _spec(args)
     options = _options(args)
+    if args.no_aborts:  # a failing attempt goes on until the robot has fallen (docs/calibration.md, "Figure 6.1")
+        options = replace(options, aborts=False)
     ablate = options.ablate
     _motions_ok(options.motions_dir, options.first_motion)
     trace = Trace() if args.plot else None
@@ -222,7 +224,8 @@ def cmd_run(args) -> int:
     if args.plot:
         def label(abl, r):
             first = r["attempt_outcomes"][0]["outcome"] if r["attempt_outcomes"] else "-"
-            return (f"ablated: {', '.join(abl)}" if abl else "with the methods") + f" (first attempt: {first})"
+            return ((f"ablated: {', '.join(abl)}" if abl else "with the methods") + (", aborts off" if args.no_aborts else "")
+                    + f" (first attempt: {first})")
         columns = [(trace, label(ablate, result))]
         if set(ablate) != set(ABLATIONS):  # side by side: the same robot without the methods
             off = Trace()
@@ -523,6 +526,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--ablate", action="append", default=[], help="switch methods off: balancer,compensation,conditions (any subset)")
     p.add_argument("--plot", default=None, metavar="FILE.png",
                    help="the thesis's figure 6.1 panels, beside the same trial without the methods")
+    p.add_argument("--no-aborts", action="store_true",
+                   help="the engine never aborts: a failing attempt goes on until the robot has fallen")
     p.add_argument("--snapshots", default=None, metavar="DIR")
     _variant_args(p)
     p.set_defaults(fn=cmd_run)

@@ -94,6 +94,19 @@ def test_run_writes_trial_json_and_plot(tmp_path):
     assert d["limit_violations"] == 0 and png.stat().st_size > 10000
 
 
+def test_run_without_aborts_lets_a_failing_attempt_fall(tmp_path):
+    """lab front seed 9031 without the methods: its first attempt is aborted with the aborts on
+    (not_risen); with --no-aborts it goes on and falls forward with the HipYawPitch open (hip_lag)."""
+    out = tmp_path / "t.json"
+    r = subprocess.run(CLI + ["run", "--scenario", "front", "--seed", "9031", "--randomize", "lab", "--ablate",
+                              "balancer,compensation,conditions", "--no-aborts", "--json", str(out)],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    d = json.loads(out.read_text())
+    assert d["aborts"] == []
+    assert d["attempt_outcomes"][0]["outcome"] == "fell" and d["failure_class"] == "hip_lag"
+
+
 def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     out = tmp_path / "p.json"
     r = subprocess.run(CLI + ["play", "--getups", "2", "--seed", "3", "--json", str(out)], capture_output=True,
