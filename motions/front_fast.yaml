@@ -90,8 +90,8 @@ keyframes:
     duration: 0.2
     left_arm: [0.0, null, null, null, null, null]
     right_arm: [0.0, null, null, null, null, null]
-    left_leg: &feet_under_l [-54.24, -19.8, -88.0, 121.0, -40.0, 5.0]
-    right_leg: &feet_under_r [null, 19.37, -88.0, 121.0, -30.0, 6.92]
+    left_leg: [-54.24, -19.8, -88.0, 121.0, -40.0, 5.0]
+    right_leg: [null, 19.37, -88.0, 121.0, -30.0, 6.92]
     abort:
       pitch: [-10.0, 160.0]
       roll: [-90.0, 90.0]
@@ -108,8 +108,12 @@ keyframes:
     duration: 0.3
     left_arm: [35.0, 10.0, null, null, null, null]
     right_arm: [35.0, -10.0, null, null, null, null]
-    left_leg: *feet_under_l  # the legs hold PullFeetUnder's pose while the arms push back
-    right_leg: *feet_under_r
+    # the legs hold PullFeetUnder's squat, both ankles dorsiflexed to -42 (PullFeetUnder: -40 / -30):
+    # the hanging robot stands on its toes with the heels up, and the few degrees carry its CoM back
+    # behind the toes (dr seeds 7000-7099 88 -> 94, 7100-7199 85 -> 91; -35: 1 of the 11 that play
+    # this keyframe stand, -40..-45: 10, -50: 7, -60: 0; docs/methods.md)
+    left_leg: [-54.24, -19.8, -88.0, 121.0, -42.0, 5.0]
+    right_leg: [null, 19.37, -88.0, 121.0, -42.0, 6.92]
     stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
       RElbowRoll: 1.0}
     abort:
