@@ -194,13 +194,8 @@ keyframes:
     head: [-0.0, -30.0]
     left_arm: [60.0, 20.0, null, null, null, null]
     right_arm: [60.0, -20.0, null, null, null, null]
-    # ankles -50 (B-Human -40): a robot still leaning forward when the push ends rises fast here
-    # and overshot backwards out of the squat; the shanks further forward keep its CoM over the feet
-    # (front first attempts on tuning seeds: dr 7000-7099 94 -> 96, 7100-7199 91 -> 95, lab 93 -> 98,
-    # 0.7 deg downhill 88 -> 97, demo 97 -> 96; -45: 8 and -55: 8 of the 59 dr robots that play this
-    # keyframe fail, -50: 4; docs/methods.md)
-    left_leg: [-40.0, 0.0, -65.0, 121.04, -50.0, -10.0]
-    right_leg: [null, 0.0, -65.0, 121.47, -50.0, 10.0]
+    left_leg: [-40.0, 0.0, -65.0, 121.04, -40.0, -10.0]
+    right_leg: [null, 0.0, -65.0, 121.47, -40.0, 10.0]
     abort:
       pitch: [-60.0, 45.0]
       roll: [-50.0, 50.0]
