@@ -1,7 +1,8 @@
 name: front
 description: 'The front get-up run after a failed front_fast: the same swing (its timing carries the robot over the pike) with an arm backup:
   an arm that did not come forward (shoulder pitch still >= 75 deg after the elbows bend; nominally <= 61 deg there) -> legs far apart, the arm
-  swung around them, forward again, then the swing.'
+  swung around them, forward again, then the swing. From ArmPushing_3 on it is front_fast''s swing with its backups (PullFeetUnder,
+  ArmsPushBack), so that a retry meets the same rescues as the first attempt.'
 source: Derived for this project from motions/front_fast.yaml (B-Human coderelease2019 mofs.front) after the thesis Front (MISSION 3.2); tuned
   in simulation
 mirror: alternate
@@ -79,7 +80,9 @@ keyframes:
       pitch: [-10.0, 180.0]
       roll: [-60.0, 60.0]
 - name: ArmPushing_3
-  duration: 0.25
+  # 0.35 s (B-Human: 0.25): the arms swing up under the body here; at the arms' identified
+  # torque a faster swing leaves them no torque on the motor's speed line (docs/methods.md)
+  duration: 0.35
   head: [0.0, -30.0]
   left_arm: [-39.64, -3.87, -90.62, -88.07, -87.54, 0.0]
   right_arm: [-39.39, 16.61, 103.36, 80.51, 84.37, 0.0]
@@ -114,7 +117,11 @@ keyframes:
     min: -1.0
     max: -15.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-- if: {var: torso_pitch, min: 75.0}
+# PullFeetUnder also for a slow riser (2026-12-21, not B-Human's): a robot whose push wait ran out
+# at 70-73 deg, or held barely, rising at less than 42 deg/s, tips back out of the squat later
+# (ReduceVel_7 to Sit_10); with its feet pulled under first it stands (dr seeds 7000-7199: 5 gained,
+# none lost; a fast riser caught at -49 deg/s fell forward; docs/methods.md)
+- if: {any: [{var: torso_pitch, min: 75.0}, {all: [{var: torso_pitch, min: 66.0}, {var: pitch_rate, min: -42.0}]}]}
   then:
   - name: PullFeetUnder
     duration: 0.2
@@ -127,6 +134,30 @@ keyframes:
       roll: [-90.0, 90.0]
     wait:
       until: {var: torso_pitch, max: 70.0}
+      max: 0.5
+      cancel: 8
+# ArmsPushBack (2026-12-20, not B-Human's): a robot that hangs on all fours, torso still pitched
+# 64 deg or more and not rising, would cross PushingWithArmsFromGround_5's 62 deg bound; stiff arms
+# push the torso back first (dr training seeds 7000-7059: 53 -> 56 of 60; docs/methods.md)
+- if: {all: [{var: torso_pitch, min: 64.0}, {var: pitch_rate, min: -20.0}]}
+  then:
+  - name: ArmsPushBack
+    duration: 0.3
+    left_arm: [35.0, 10.0, null, null, null, null]
+    right_arm: [35.0, -10.0, null, null, null, null]
+    # the legs hold PullFeetUnder's squat, both ankles dorsiflexed to -42 (PullFeetUnder: -40 / -30):
+    # the hanging robot stands on its toes with the heels up, and the few degrees carry its CoM back
+    # behind the toes (dr seeds 7000-7099 88 -> 94, 7100-7199 85 -> 91; -35: 1 of the 11 that play
+    # this keyframe stand, -40..-45: 10, -50: 7, -60: 0; docs/methods.md)
+    left_leg: [-54.24, -19.8, -88.0, 121.0, -42.0, 5.0]
+    right_leg: [null, 19.37, -88.0, 121.0, -42.0, 6.92]
+    stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
+      RElbowRoll: 1.0}
+    abort:
+      pitch: [-10.0, 160.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, max: 60.0}
       max: 0.5
       cancel: 8
 - name: PushingWithArmsFromGround_5

@@ -84,7 +84,11 @@ keyframes:
     min: -1.0
     max: -15.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-- if: {var: torso_pitch, min: 75.0}
+# PullFeetUnder also for a slow riser (2026-12-21, not B-Human's): a robot whose push wait ran out
+# at 70-73 deg, or held barely, rising at less than 42 deg/s, tips back out of the squat later
+# (ReduceVel_7 to Sit_10); with its feet pulled under first it stands (dr seeds 7000-7199: 5 gained,
+# none lost; a fast riser caught at -49 deg/s fell forward; docs/methods.md)
+- if: {any: [{var: torso_pitch, min: 75.0}, {all: [{var: torso_pitch, min: 66.0}, {var: pitch_rate, min: -42.0}]}]}
   then:
   - name: PullFeetUnder
     duration: 0.2
@@ -326,5 +330,5 @@ keyframes:
       negative: [-60.0, 2.0, 1.0]
       joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
 description: 'FrontFast (thesis 3.2): arms forward first, push up on the arms, rise, sit-to-stand. With a backup for high turf resistance: when
-  the torso is still >= 75 deg after the push wait (the feet did not slide under the body), PullFeetUnder bends the knees fully and keeps the
-  arms down, until the torso is <= 70 deg.'
+  the torso is still >= 75 deg after the push wait (the feet did not slide under the body), or still >= 66 deg and rising slower than
+  42 deg/s, PullFeetUnder bends the knees fully and keeps the arms down, until the torso is <= 70 deg.'

@@ -224,7 +224,7 @@ def cmd_run(args) -> int:
     if args.plot:
         def label(abl, r):
             first = r["attempt_outcomes"][0]["outcome"] if r["attempt_outcomes"] else "-"
-            return ((f"ablated: {', '.join(abl)}" if abl else "with the methods") + (", aborts off" if args.no_aborts else "")
+            return ((f"ablated: {', '.join(abl)}" if abl else "with the methods") + (", aborts off" if not options.aborts else "")
                     + f" (first attempt: {first})")
         columns = [(trace, label(ablate, result))]
         if set(ablate) != set(ABLATIONS):  # side by side: the same robot without the methods
