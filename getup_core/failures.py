@@ -15,8 +15,8 @@ The rules, tried in this order (the first that holds names the attempt):
 | side_not_resolved | the attempt ended with the robot on its side (ground-truth roll beyond 50 deg) |
 | stuck_joint | a leg joint (not HipYawPitch: that is hip_lag) did not move (< 2 deg) over 0.3 s while its request moved over 15 deg and left it more than 15 deg behind, at stiffness >= 0.5 |
 | arm_caught | Back: a shoulder pitch more than 40 deg from its request for 0.2 s before the sit-up (the thesis: the outstretched arm caught at the torso) |
-| arm_not_forward | FrontFast/Front: a shoulder pitch more than 30 deg from its request for 0.1 s while the arms push at full stiffness (ArmPushing; the arm not forward, folded) |
 | tipped_back | the torso rose (20 deg or more above its lowest pitch) and the attempt ended with it behind, below -35 deg pitch: it tipped back out of the squat, or did not tip forward out of the sit-up (soft or hot knees, backward momentum) |
+| arm_not_forward | FrontFast/Front: a shoulder pitch more than 30 deg from its request for 0.1 s while the arms push at full stiffness (ArmPushing; the arm not forward, folded), in an attempt that did not end tipped back (a robot that rose, squatted and fell back did push itself up: what a camera sees is the tip-back) |
 | hip_lag | the attempt ended forwards (torso above 45 deg pitch) while HipYawPitch lagged 10 deg or more, or a hip pitch 20 deg or more (the leg joints do not follow under the body's weight) |
 | not_risen | FrontFast/Front: the push onto the legs (PushingWithArmsFromGround) began with the torso pitched more than 70 deg, and the attempt ended forwards (above 45 deg): the motion went on before the body had risen and its weight was back over the legs (the thesis 5.4: without FrontFast's wait at 70 deg the NAOs went on at 100-130 deg) |
 | other | none of the above (e.g. a front get-up that rose in time and still did not get onto its legs, without a lagging hip) |
@@ -31,8 +31,8 @@ import numpy as np
 from .compensation import DELAY_FRAMES
 from .joints import INDEX, MOTORS, N_MOTORS
 
-CLASSES = ("residual_momentum", "side_not_resolved", "stuck_joint", "arm_caught", "arm_not_forward",
-           "tipped_back", "hip_lag", "not_risen", "other")
+CLASSES = ("residual_momentum", "side_not_resolved", "stuck_joint", "arm_caught", "tipped_back",
+           "arm_not_forward", "hip_lag", "not_risen", "other")
 LAG_FRAMES = DELAY_FRAMES  # the lag as compensation.py measures it
 D = math.radians
 SIDE_ROLL = D(50)
@@ -143,11 +143,11 @@ def classify(records: list[Record], outcome: str) -> str:
     if _arm_error(records, lag, lambda r: _motion_is(r, "back", "arm_stretched_back")
                   and not (r.keyframe or "").startswith(("BackSitUp", "Splitt")), ARM_CAUGHT_ERROR, ARM_CAUGHT_FRAMES):
         return "arm_caught"
+    if _backward(records):
+        return "tipped_back"
     if _arm_error(records, lag, lambda r: _motion_is(r, *_FRONT_MOTIONS) and (r.keyframe or "").startswith("ArmPushing")
                   and np.min(r.stiffness[list(_SHOULDERS)]) >= 0.99, ARM_FORWARD_ERROR, ARM_FORWARD_FRAMES):
         return "arm_not_forward"
-    if _backward(records):
-        return "tipped_back"
     if last.pitch > FORWARD_PITCH and (np.max(np.abs(lag[:, _HYP])) >= HYP_LAG
                                        or np.max(np.abs(lag[:, list(_HIP_PITCHES)])) >= HIP_PITCH_LAG):
         return "hip_lag"

@@ -30,6 +30,10 @@ A motion file (motions/*.yaml, read by the shell, handed here as a dict) holds o
         then: [keyframes...]
         elif: [{if: CONDITION, then: [...]}, ...]
         else: [keyframes...]
+      - include: {motion: front_fast, from: ArmPushing_3, to: Stand_11}
+                                    # ... or another motion's top-level items, from the keyframe
+                                    # named `from` through `to` (default: its last item), spliced
+                                    # in as if written here (resolve_includes, before parsing)
 
 Leg lists are [HipYawPitch, HipRoll, HipPitch, KneePitch, AnklePitch, AnkleRoll]; arm lists
 [ShoulderPitch, ShoulderRoll, ElbowYaw, ElbowRoll, WristYaw, Hand]. The right leg's HipYawPitch
@@ -37,6 +41,7 @@ is the left one's motor: it must be null or equal to the left value. Conditions:
 """
 from __future__ import annotations
 
+import copy
 import math
 import re
 from dataclasses import dataclass, replace
@@ -408,6 +413,9 @@ def _items(lst, ctx: _Ctx, where: str, limits) -> tuple:
     for it in lst:
         if not isinstance(it, dict):
             raise ctx.err(f"keyframe {ctx.counter}", "expected a mapping")
+        if "include" in it:
+            raise ctx.err(f"keyframe {ctx.counter} (include)", "an include is resolved with the motion set it names "
+                          "(resolve_includes; the loader does it)")
         out.append(_block(it, ctx, limits) if "if" in it else _keyframe(it, ctx, where, limits))
     return tuple(out)
 
@@ -434,6 +442,86 @@ def _block(d: dict, ctx: _Ctx, limits) -> Block:
     if "else" in d:
         branches.append(Branch(None, _items(d["else"], ctx, f"{where}.else", limits)))
     return Block(index, tuple(branches))
+
+
+INCLUDE_FIELDS = {"motion": "the motion whose items are taken", "from": "the first keyframe taken (a top-level keyframe's name)",
+                  "to": "the last item taken (a top-level keyframe's name; default: the motion's last item)"}
+
+
+def resolve_includes(docs: dict[str, dict], sources: dict[str, str] | None = None) -> dict[str, dict]:
+    """The motion files' dicts (by motion name) with every `include` item replaced by the items it
+    names, so that two motions can share a section (the retry `front` plays front_fast's swing and
+    backups) from one text: an edit to it reaches both, where a copy would drift. Resolved before
+    parsing, so the parsed motion is the one a verbatim copy gives. Includes may nest; a cycle, an
+    unknown motion or keyframe, or a malformed include raises MotionError with file, motion and item."""
+    sources = sources or {}
+    done: dict[str, list] = {}
+
+    def err(name: str, where: str, msg: str) -> MotionError:
+        return MotionError(f"{sources.get(name, '<motion>')}: motion {name}: {where}: {msg}")
+
+    def items_of(name: str, stack: tuple) -> list:
+        if name in done:
+            return done[name]
+        d = docs[name]
+        lst = d.get("keyframes") if isinstance(d, dict) else None
+        out = expand(lst, name, "motion.keyframes", stack + (name,)) if isinstance(lst, list) else lst
+        done[name] = out
+        return out
+
+    def expand(lst: list, name: str, where: str, stack: tuple) -> list:
+        out = []
+        for k, it in enumerate(lst):
+            here = f"{where}[{k}]"
+            if isinstance(it, dict) and "include" in it:
+                out.extend(copy.deepcopy(take(it, name, here + " (include)", stack)))
+            elif isinstance(it, dict) and "if" in it:
+                block = dict(it)
+                for key in ("then", "else"):
+                    if isinstance(block.get(key), list):
+                        block[key] = expand(block[key], name, f"{here}.{key}", stack)
+                if isinstance(block.get("elif"), list):
+                    block["elif"] = [{**e, "then": expand(e["then"], name, f"{here}.elif[{j}].then", stack)}
+                                     if isinstance(e, dict) and isinstance(e.get("then"), list) else e
+                                     for j, e in enumerate(block["elif"])]
+                out.append(block)
+            else:
+                out.append(it)
+        return out
+
+    def take(it: dict, name: str, where: str, stack: tuple) -> list:
+        inc = it["include"]
+        if set(it) != {"include"} or not isinstance(inc, dict) or not all(isinstance(x, str) for x in inc):
+            raise err(name, where, "expected {include: {motion: NAME, from: KEYFRAME, to: KEYFRAME}} and nothing else")
+        unknown = set(inc) - set(INCLUDE_FIELDS)
+        if unknown:
+            raise err(name, where, f"unknown field {sorted(unknown)[0]!r}")
+        if not isinstance(inc.get("motion"), str) or not isinstance(inc.get("from"), str):
+            raise err(name, where, "needs motion and from (names)")
+        other = inc["motion"]
+        if other not in docs:
+            raise err(name, where, f"unknown motion {other!r}")
+        if other in stack:
+            raise err(name, where, f"includes itself through {' -> '.join(stack + (other,))}")
+        items = items_of(other, stack)
+        if not isinstance(items, list):
+            raise err(name, where, f"motion {other!r} has no keyframes list")
+        names = [x.get("name") if isinstance(x, dict) and "if" not in x else None for x in items]
+        if inc["from"] not in names:
+            raise err(name, where, f"motion {other!r} has no top-level keyframe {inc['from']!r}")
+        first = names.index(inc["from"])
+        last = len(items) - 1
+        if "to" in inc:
+            if not isinstance(inc["to"], str) or inc["to"] not in names[first:]:
+                raise err(name, where, f"motion {other!r} has no top-level keyframe {inc['to']!r} after {inc['from']!r}")
+            last = first + names[first:].index(inc["to"])
+        return items[first:last + 1]
+
+    out = {}
+    for name, d in docs.items():
+        items = items_of(name, ())
+        out[name] = {**d, "keyframes": items} if isinstance(d, dict) and isinstance(items, list) else d
+    return out
 
 
 def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None) -> Motion:
@@ -557,10 +645,16 @@ def json_schema() -> dict:
                                          "properties": {"if": {"$ref": "#/definitions/condition"},
                                                         "then": {"type": "array", "items": {"$ref": "#/definitions/item"}}}}},
                                      "else": {"type": "array", "items": {"$ref": "#/definitions/item"}}}},
-            "item": {"oneOf": [{"$ref": "#/definitions/keyframe"}, {"$ref": "#/definitions/block"}]},
+            "include": {"type": "object", "additionalProperties": False, "required": ["include"],
+                        "properties": {"include": {"type": "object", "additionalProperties": False,
+                                                   "required": ["motion", "from"],
+                                                   "properties": {k: {"type": "string", "description": v}
+                                                                  for k, v in INCLUDE_FIELDS.items()}}}},
+            "item": {"oneOf": [{"$ref": "#/definitions/keyframe"}, {"$ref": "#/definitions/block"},
+                               {"$ref": "#/definitions/include"}]},
         },
     }
 
 
-__all__ = ["Motion", "Keyframe", "Block", "Branch", "Wait", "Bounds", "MotionError", "parse_motion",
+__all__ = ["Motion", "Keyframe", "Block", "Branch", "Wait", "Bounds", "MotionError", "parse_motion", "resolve_includes",
            "check_references", "mirrored", "without_conditions", "json_schema", "DEFAULT_BOUNDS"]

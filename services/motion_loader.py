@@ -1,7 +1,8 @@
 """Read motion files (YAML) and hand them to the core's validator.
 
 `load_dir` / `load_files` return a complete, cross-checked motion set or raise MotionError with
-file, motion, keyframe and field. `MotionLibrary` keeps the last good set: a reload that fails
+file, motion, keyframe and field. A motion may `include` another's keyframes; the includes are
+resolved over the whole set before any motion is parsed (getup_core.keyframes.resolve_includes). `MotionLibrary` keeps the last good set: a reload that fails
 leaves it untouched, so a bad edit never replaces working motions on a running controller.
 """
 from __future__ import annotations
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from getup_core.keyframes import Motion, MotionError, check_references, json_schema, parse_motion
+from getup_core.keyframes import Motion, MotionError, check_references, json_schema, parse_motion, resolve_includes
 from getup_core.limits import JointLimits
 
 from . import figures as F
@@ -23,8 +24,9 @@ def limits() -> JointLimits:
 
 
 def load_files(paths: list[Path | str], joint_limits: JointLimits | None = None) -> dict[str, Motion]:
+    """Read, resolve includes (across the whole set), validate and cross-check the motion files."""
     joint_limits = joint_limits or limits()
-    motions: dict[str, Motion] = {}
+    docs: dict[str, object] = {}
     sources: dict[str, str] = {}
     for path in paths:
         path = Path(path)
@@ -39,11 +41,15 @@ def load_files(paths: list[Path | str], joint_limits: JointLimits | None = None)
             mark = getattr(e, "problem_mark", None)
             where = f" line {mark.line + 1}" if mark else ""
             raise MotionError(f"{name}:{where}: not valid YAML") from None
-        m = parse_motion(data, source=name, limits=joint_limits)
-        if m.name in motions:
-            raise MotionError(f"{name}: motion {m.name}: motion.name: also defined in {sources[m.name]}")
-        motions[m.name] = m
-        sources[m.name] = name
+        key = data.get("name") if isinstance(data, dict) and isinstance(data.get("name"), str) else None
+        if key is None:
+            parse_motion(data, source=name, limits=joint_limits)  # raises the error that names what is wrong
+        if key in docs:
+            raise MotionError(f"{name}: motion {key}: motion.name: also defined in {sources[key]}")
+        docs[key] = data
+        sources[key] = name
+    resolved = resolve_includes(docs, sources)
+    motions = {key: parse_motion(d, source=sources[key], limits=joint_limits) for key, d in resolved.items()}
     check_references(motions, sources)
     return motions
 

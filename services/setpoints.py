@@ -133,7 +133,8 @@ def write(motion: str, rows: list[dict], directory: Path | str = motion_loader.M
     spans = _setpoint_spans(text, set(by_name))
     missing = sorted(set(by_name) - set(spans))
     if missing:
-        raise motion_loader.MotionError(f"{path.name}: {motion}: no balance.setpoint_mm in keyframe(s) {', '.join(missing)}")
+        raise motion_loader.MotionError(f"{path.name}: {motion}: no balance.setpoint_mm in keyframe(s) {', '.join(missing)} "
+                                        "written in this file (an included keyframe is written in the motion it comes from)")
     edits: dict[tuple[int, int], list[float]] = {}
     for name, span in spans.items():
         if span in edits and edits[span] != by_name[name]:

@@ -107,3 +107,20 @@ def test_a_push_begun_before_the_torso_rose_is_not_risen_and_one_begun_after_is_
     assert classify(attempt(100), "aborted") == "not_risen"
     assert classify(attempt(65), "aborted") == "other"
     assert classify(attempt(100)[:20], "aborted") == "other"  # never reached the push
+
+
+def test_an_arm_that_lagged_at_the_push_names_the_attempt_only_if_it_did_not_tip_back():
+    """arm_not_forward is a front attempt whose shoulder stayed 30 deg or more behind its request
+    for 0.1 s in ArmPushing; one that still rose and then tipped back out of the squat is tipped_back."""
+    sh = INDEX["LShoulderPitch"]
+
+    def attempt(end_pitches):
+        recs = []
+        for k in range(20):  # the push: the shoulder asked to 0 deg, still at 50
+            q = np.zeros(N_MOTORS)
+            q[sh] = math.radians(50)
+            recs.append(_rec(pitch=120 - k, q=q, request=np.zeros(N_MOTORS), motion="front_fast", keyframe="ArmPushing_4"))
+        recs += [_rec(pitch=p, motion="front_fast", keyframe="Sit_10") for p in end_pitches]
+        return recs
+    assert classify(attempt(np.linspace(100, 110, 10)), "aborted") == "arm_not_forward"
+    assert classify(attempt(np.linspace(60, -50, 30)), "aborted") == "tipped_back"

@@ -253,3 +253,85 @@ def test_ablation_removes_waits_and_optional_blocks():
     assert all(k.wait is None for k in m.keyframes())
     names = [k.name for k in m.keyframes()]
     assert "ErrorPhase_12" in names and "ErrorPhase_2" not in names  # the nominal (else) path stays
+
+
+# ------------------------------------------------------------------------------------ includes
+def _named(name, *names):
+    return {"name": name, "stiffness": {"all": 0.5}, "keyframes": [kf(0.1, name=n) for n in names]}
+
+
+def test_an_include_splices_the_named_items_and_parses_as_a_verbatim_copy():
+    from getup_core.keyframes import resolve_includes
+    a = _named("a", "A0", "A1", "A2", "A3")
+    b = {"name": "b", "keyframes": [kf(0.2, name="B0"), {"include": {"motion": "a", "from": "A1", "to": "A2"}},
+                                    {"if": {"var": "torso_pitch", "min": 10}, "then": [{"include": {"motion": "a", "from": "A3"}}]}]}
+    out = resolve_includes({"a": a, "b": b}, {"a": "a.yaml", "b": "b.yaml"})
+    names = [k.name for k in parse_motion(out["b"], limits=LIM).keyframes()]
+    assert names == ["B0", "A1", "A2", "A3"]
+    copy = {"name": "b", "keyframes": [kf(0.2, name="B0"), kf(0.1, name="A1"), kf(0.1, name="A2"),
+                                       {"if": {"var": "torso_pitch", "min": 10}, "then": [kf(0.1, name="A3")]}]}
+    assert _content(parse_motion(out["b"], limits=LIM)) == _content(parse_motion(copy, limits=LIM))
+    assert out["a"] == a  # the included motion itself is untouched
+
+
+@pytest.mark.parametrize("item, message", [
+    ({"include": {"motion": "nowhere", "from": "A0"}}, "unknown motion 'nowhere'"),
+    ({"include": {"motion": "a", "from": "Z"}}, "motion 'a' has no top-level keyframe 'Z'"),
+    ({"include": {"motion": "a", "from": "A2", "to": "A0"}}, "no top-level keyframe 'A0' after 'A2'"),
+    ({"include": {"motion": "a"}}, "needs motion and from"),
+    ({"include": {"motion": "a", "from": "A0", "upto": "A1"}}, "unknown field 'upto'"),
+    ({"include": {"motion": "a", "from": "A0"}, "duration": 0.1}, "and nothing else"),
+    ({"include": "a"}, "and nothing else"),
+    ({"include": {"motion": "b", "from": "B0"}}, "includes itself through b -> b"),
+])
+def test_a_bad_include_names_file_motion_and_item(item, message):
+    from getup_core.keyframes import resolve_includes
+    docs = {"a": _named("a", "A0", "A1", "A2"), "b": {"name": "b", "keyframes": [kf(0.1, name="B0"), item]}}
+    with pytest.raises(MotionError) as e:
+        resolve_includes(docs, {"a": "a.yaml", "b": "b.yaml"})
+    assert str(e.value).startswith("b.yaml: motion b: motion.keyframes[1] (include): ") and message in str(e.value)
+
+
+def test_an_include_cycle_through_two_motions_is_rejected():
+    from getup_core.keyframes import resolve_includes
+    docs = {"a": {"name": "a", "keyframes": [kf(0.1, name="A0"), {"include": {"motion": "b", "from": "B0"}}]},
+            "b": {"name": "b", "keyframes": [kf(0.1, name="B0"), {"include": {"motion": "a", "from": "A0"}}]}}
+    with pytest.raises(MotionError, match="includes itself through a -> b -> a"):
+        resolve_includes(docs, {"a": "a.yaml", "b": "b.yaml"})
+
+
+def test_an_unresolved_include_is_an_error_not_a_keyframe():
+    with pytest.raises(MotionError, match="keyframe 1 \\(include\\): an include is resolved with the motion set"):
+        parse_motion(motion([kf(), {"include": {"motion": "a", "from": "A0"}}]), source="bad.yaml", limits=LIM)
+
+
+def test_the_retry_front_plays_front_fasts_swing_and_backups_and_mirrors_them():
+    motions = motion_loader.load_dir()
+    fast, front = motions["front_fast"], motions["front"]
+    start = next(i for i, it in enumerate(fast.items) if getattr(it, "name", None) == "ArmPushing_3")
+    k = next(i for i, it in enumerate(front.items) if getattr(it, "name", None) == "ArmPushing_3")
+    assert len(front.items) - k == len(fast.items) - start
+    assert _content(fast.items[start:]) == _content(front.items[k:])
+    assert _content(mirrored(fast).items[start:]) == _content(mirrored(front).items[k:])
+    assert _content(fast.items[start:]) != _content(mirrored(front).items[k:])
+
+
+def _content(x):
+    """A motion part as plain values, without the keyframe and block numbers (their place in
+    their motion): what must match between a motion and the one that includes it."""
+    import dataclasses
+    if dataclasses.is_dataclass(x):
+        return tuple((f.name, _content(getattr(x, f.name))) for f in dataclasses.fields(x) if f.name != "index")
+    if isinstance(x, np.ndarray):
+        return tuple(np.nan_to_num(x.astype(float), nan=1e9).round(12).tolist())
+    if isinstance(x, (list, tuple)):
+        return tuple(_content(v) for v in x)
+    if isinstance(x, dict):
+        return tuple(sorted((k, _content(v)) for k, v in x.items()))
+    return x
+
+
+def test_a_file_that_includes_another_loads_only_with_it(tmp_path):
+    (tmp_path / "front.yaml").write_text((motion_loader.MOTIONS_DIR / "front.yaml").read_text())
+    with pytest.raises(MotionError, match="front.yaml: motion front: motion.keyframes\\[.*\\] \\(include\\): unknown motion 'front_fast'"):
+        motion_loader.load_files([tmp_path / "front.yaml"])

@@ -4,11 +4,13 @@ import copy
 import yaml
 from hypothesis import HealthCheck, given, settings, strategies as st
 
-from getup_core.keyframes import MotionError, parse_motion
+from getup_core.keyframes import MotionError, parse_motion, resolve_includes
 from services import motion_loader
 
 LIM = motion_loader.limits()
 BASE = yaml.safe_load((motion_loader.MOTIONS_DIR / "back.yaml").read_text())
+FRONT = yaml.safe_load((motion_loader.MOTIONS_DIR / "front.yaml").read_text())
+FRONT_FAST = yaml.safe_load((motion_loader.MOTIONS_DIR / "front_fast.yaml").read_text())
 
 scalars = st.one_of(st.none(), st.booleans(), st.integers(-10**6, 10**6), st.floats(allow_nan=True),
                     st.text(max_size=8))
@@ -52,6 +54,23 @@ def test_arbitrary_documents_fail_cleanly(doc):
         parse_motion(doc, source="any.yaml", limits=LIM)
     except MotionError as e:
         assert str(e).startswith("any.yaml")
+
+
+INCLUDE_AT = next(i for i, it in enumerate(FRONT["keyframes"]) if "include" in it)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.one_of(values, st.dictionaries(st.sampled_from(["motion", "from", "to", "x"]),
+                                         st.one_of(values, st.sampled_from(["front_fast", "front", "ArmPushing_3",
+                                                                            "Stand_11", "Sit_10"])), max_size=4)))
+def test_a_corrupted_include_fails_cleanly(value):
+    front = copy.deepcopy(FRONT)
+    front["keyframes"][INCLUDE_AT] = {"include": value}
+    try:
+        docs = resolve_includes({"front": front, "front_fast": FRONT_FAST}, {"front": "front.yaml", "front_fast": "ff.yaml"})
+        parse_motion(docs["front"], source="front.yaml", limits=LIM)
+    except MotionError as e:
+        assert str(e).startswith("front.yaml: motion front: ") and "\n" not in str(e)
 
 
 @settings(max_examples=300, deadline=None)
