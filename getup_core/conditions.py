@@ -15,6 +15,7 @@ not: false}` that holds when min <= value <= max (either bound may be left out).
 | sitting | 1 if the robot sits (upright-ish torso, knees bent, weight on the feet), else 0 |
 | time_waited | how long the current wait has lasted [s] |
 | attempt | the get-up attempt number (1 = first) |
+| played | 1 if this motion has played the keyframe named `keyframe` (in this attempt), else 0 |
 
 For waits, `distance()` says how far the state is from satisfying a condition (0 = holds); the
 wait is cancelled when that distance keeps growing (MISSION 3.5).
@@ -27,7 +28,7 @@ from dataclasses import dataclass, field
 from .joints import INDEX
 
 VARIABLES = ("torso_pitch", "torso_roll", "pitch_rate", "roll_rate", "joint_angle", "joint_error", "abs_joint_error",
-             "arm_error_left", "arm_error_right", "sitting", "time_waited", "attempt")
+             "arm_error_left", "arm_error_right", "sitting", "time_waited", "attempt", "played")
 ARM_JOINTS = {"left": ("LShoulderPitch", "LShoulderRoll", "LElbowYaw", "LElbowRoll"),
               "right": ("RShoulderPitch", "RShoulderRoll", "RElbowYaw", "RElbowRoll")}
 DEFAULT_ERROR_FRAMES = 3
@@ -45,6 +46,7 @@ class Leaf:
     negate: bool = False
     joint: str | None = None
     frames: int = DEFAULT_ERROR_FRAMES
+    keyframe: str | None = None  # `played` only: the keyframe's name
 
 
 @dataclass(frozen=True)
@@ -65,7 +67,8 @@ class Observation:
 
     def __init__(self, torso_pitch: float = 0.0, torso_roll: float = 0.0, pitch_rate: float = 0.0,
                  roll_rate: float = 0.0, errors: dict[int, "object"] | None = None, sitting: bool = False,
-                 time_waited: float = 0.0, attempt: int = 1, angles=None, history=None) -> None:
+                 time_waited: float = 0.0, attempt: int = 1, angles=None, history=None,
+                 played: frozenset[str] | set[str] = frozenset()) -> None:
         self.torso_pitch = torso_pitch  # all in degrees / deg/s / s
         self.torso_roll = torso_roll
         self.pitch_rate = pitch_rate
@@ -76,6 +79,7 @@ class Observation:
         self.time_waited = time_waited
         self.attempt = attempt
         self.angles = angles  # measured joint angles [deg], MOTORS order
+        self.played = played  # names of the keyframes this motion has started (the player fills it)
 
     def error(self, joint: str, frames: int) -> float:
         """Request `frames` frames ago minus measured [deg]; 0 until that much history exists."""
@@ -96,6 +100,8 @@ class Observation:
             return float(self.attempt)
         if v == "sitting":
             return 1.0 if self.sitting else 0.0
+        if v == "played":
+            return 1.0 if leaf.keyframe in self.played else 0.0
         if v == "joint_angle":
             return 0.0 if self.angles is None else float(self.angles[INDEX[leaf.joint]])
         if v == "joint_error":
@@ -152,7 +158,7 @@ def mirror(c: Condition) -> Condition:
         joint = mirror_name(joint)
         if var in ("joint_error", "joint_angle") and sign < 0:
             lo, hi = -hi, -lo
-    return Leaf(var, lo, hi, c.negate, joint, c.frames)
+    return Leaf(var, lo, hi, c.negate, joint, c.frames, c.keyframe)  # keyframe names are not mirrored
 
 
 def parse(d) -> Condition:
@@ -174,7 +180,7 @@ def parse(d) -> Condition:
             except ConditionError as e:
                 raise ConditionError(f"{k}[{i}].{e}") from None
         return All(tuple(parsed)) if k == "all" else Any_(tuple(parsed))
-    allowed = {"var", "min", "max", "not", "joint", "frames"}
+    allowed = {"var", "min", "max", "not", "joint", "frames", "keyframe"}
     unknown = keys - allowed
     if unknown:
         raise ConditionError(f"condition: unknown key {sorted(unknown)[0]!r}")
@@ -202,7 +208,20 @@ def parse(d) -> Condition:
     frames = d.get("frames", DEFAULT_ERROR_FRAMES)
     if not isinstance(frames, int) or isinstance(frames, bool) or not 0 <= frames <= 10:
         raise ConditionError("condition.frames: expected an integer 0..10")
-    return Leaf(var, float(lo), float(hi), negate, joint, frames)
+    keyframe = d.get("keyframe")
+    if var == "played":
+        if not isinstance(keyframe, str) or not keyframe:
+            raise ConditionError(f"condition.keyframe: expected a keyframe name, got {keyframe!r}")
+    elif keyframe is not None:
+        raise ConditionError(f"condition.keyframe: not used by {var!r}")
+    return Leaf(var, float(lo), float(hi), negate, joint, frames, keyframe)
+
+
+def keyframe_names(c: Condition) -> set[str]:
+    """The keyframe names a condition's `played` leaves refer to (the loader checks they exist)."""
+    if isinstance(c, (All, Any_)):
+        return set().union(*(keyframe_names(x) for x in c.items))
+    return {c.keyframe} if c.keyframe is not None else set()
 
 
 def to_dict(c: Condition) -> dict:
@@ -221,6 +240,8 @@ def to_dict(c: Condition) -> dict:
         d["joint"] = c.joint
     if c.frames != DEFAULT_ERROR_FRAMES:
         d["frames"] = c.frames
+    if c.keyframe is not None:
+        d["keyframe"] = c.keyframe
     return d
 
 
@@ -234,6 +255,7 @@ SCHEMA = {
         {"type": "object", "additionalProperties": False, "required": ["var"],
          "properties": {"var": {"enum": list(VARIABLES)}, "min": {"type": "number"}, "max": {"type": "number"},
                         "not": {"type": "boolean"}, "joint": {"type": "string"},
-                        "frames": {"type": "integer", "minimum": 0, "maximum": 10}}},
+                        "frames": {"type": "integer", "minimum": 0, "maximum": 10},
+                        "keyframe": {"type": "string", "description": "played: the keyframe's name"}}},
     ],
 }

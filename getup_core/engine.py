@@ -110,7 +110,7 @@ def _describe(c: C.Condition) -> str:
         return " and ".join(_describe(x) for x in c.items)
     if isinstance(c, C.Any_):
         return " or ".join(_describe(x) for x in c.items)
-    name = c.var + (f"[{c.joint}]" if c.joint else "")
+    name = c.var + (f"[{c.joint or c.keyframe}]" if c.joint or c.keyframe else "")
     parts = []
     if c.lo != -math.inf:
         parts.append(f">= {c.lo:g}")
@@ -144,6 +144,7 @@ class Player:
         self.done = False
         self.ended_wait: str | None = None  # how the last wait ended: held, max, cancelled
         self._last_kf: Keyframe | None = None
+        self.played: set[str] = set()  # keyframes started so far (the `played` condition reads it)
         # joint compensation: a function of the keyframe's entries -> target offsets [rad], set by
         # the engine (None = off); the offsets go into the keyframe targets, so the request of the
         # keyframe's last frame (the next keyframe's start) carries them on without a jump
@@ -176,6 +177,7 @@ class Player:
 
     def _start(self, kf: Keyframe) -> None:
         self.kf = kf
+        self.played.add(kf.name)
         self.f = 0
         self.n = kf.frames
         self.start = self.request.copy()
@@ -213,6 +215,7 @@ class Player:
 
     # -- per frame
     def step(self, obs: C.Observation) -> None:
+        obs.played = self.played
         for _ in range(1000):  # blocks and satisfied waits resolve within one frame
             if self.kf is None and not self._advance(obs):
                 self.done = True

@@ -551,8 +551,29 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
     stiff = np.where(np.isnan(stiff), 0.5, stiff)
     abort = _bounds(d["abort"], ctx, "motion.abort") if "abort" in d else DEFAULT_BOUNDS
     items = _items(d["keyframes"], ctx, "motion.keyframes", limits)
+    _check_played(items, ctx)
     return Motion(name=d["name"], items=items, stiffness=stiff, abort=abort, next=nxt, mirror=mirror,
                   description=str(d.get("description", "")), source=str(d.get("source", "")))
+
+
+def _check_played(items: tuple, ctx: _Ctx) -> None:
+    """A `played` condition must name a keyframe of this motion (a typo would never hold)."""
+    names = {kf.name for kf in Motion("", items, np.zeros(0), DEFAULT_BOUNDS).keyframes()}
+
+    def check(c: C.Condition | None, where: str) -> None:
+        missing = sorted(C.keyframe_names(c) - names) if c is not None else []
+        if missing:
+            raise ctx.err(where, f"played: no keyframe {missing[0]!r} in this motion")
+
+    def walk(lst) -> None:
+        for it in lst:
+            if isinstance(it, Block):
+                for k, br in enumerate(it.branches):
+                    check(br.condition, f"keyframe {it.index} (block).{'if' if k == 0 else 'elif/else'}")
+                    walk(br.items)
+            elif it.wait is not None:
+                check(it.wait.until, f"keyframe {it.index} ({it.name}).wait.until")
+    walk(items)
 
 
 def check_references(motions: dict[str, Motion], sources: dict[str, str]) -> None:

@@ -192,6 +192,47 @@ keyframes:
         positive: [60.0, 2.0, 1.0]
         negative: [-50.0, 2.0, 1.0]
         joints: {}
+  elif:
+  # ReduceVel_7 after PullFeetUnder (2026-12-22, not B-Human's): a robot that needed its feet pulled
+  # under and is still above 40 deg tips back out of the squat or crosses the bound (10 of the 13 dr
+  # front evaluation failures came this way); ankles dorsiflexed to -50 instead of -40 keep its CoM
+  # over the feet (dr seeds 7000-7199 190 -> 192, 7200-7399 187 -> 192, demo 7000-7099 97 -> 99;
+  # docs/methods.md)
+  - if: {var: played, keyframe: PullFeetUnder, min: 1}
+    then:
+    - name: ReduceVel_7
+      duration: 0.3
+      head: [-0.0, -30.0]
+      left_arm: [60.0, 20.0, null, null, null, null]
+      right_arm: [60.0, -20.0, null, null, null, null]
+      left_leg: [-40.0, 0.0, -65.0, 121.04, -50.0, -10.0]
+      right_leg: [null, 0.0, -65.0, 121.47, -50.0, 10.0]
+      abort:
+        pitch: [-60.0, 45.0]
+        roll: [-50.0, 50.0]
+      compensation:
+      - joint: LHipYawPitch
+        min: 0.0
+        max: 20.0
+        targets: {LHipPitch: 1.0, RHipPitch: 1.0}
+      balance:
+        setpoint_mm: [0.0, 0.0]
+        pitch:
+          p: 1.0
+          p_boost_max: 1.0
+          d: 2.0
+          d_boost_max: 0.0
+          positive: [15.0, 2.0, 1.0]
+          negative: [-15.0, 2.0, 1.0]
+          joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
+        roll:
+          p: 0.0
+          p_boost_max: 0.0
+          d: 0.0
+          d_boost_max: 0.0
+          positive: [60.0, 2.0, 1.0]
+          negative: [-50.0, 2.0, 1.0]
+          joints: {}
   else:
   - name: ReduceVel_7
     duration: 0.3

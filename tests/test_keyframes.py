@@ -79,6 +79,25 @@ def test_block_without_else_is_skipped_when_false():
     assert [n for _, n, _ in out] == ["a", "backup", "b"]
 
 
+def test_played_remembers_which_branch_this_motion_took():
+    """A later block can ask whether an earlier optional keyframe played (front_fast's ReduceVel_7
+    after PullFeetUnder); the memory is the player's, so a new motion starts with none."""
+    m = motion([{"if": {"var": "torso_pitch", "min": 70}, "then": [kf(0.01, name="pull")]},
+                kf(0.01, name="push"),
+                {"if": {"var": "torso_pitch", "max": 40}, "then": [kf(0.01, name="low")],
+                 "elif": [{"if": {"all": [{"var": "played", "keyframe": "pull", "min": 1}]}, "then": [kf(0.01, name="after_pull")]}],
+                 "else": [kf(0.01, name="plain")]}])
+    _, out = play(m, C.Observation(torso_pitch=60))
+    assert [n for _, n, _ in out] == ["push", "plain"]
+    _, out = play(m, C.Observation(torso_pitch=80))
+    assert [n for _, n, _ in out] == ["pull", "push", "after_pull"]
+    _, out = play(m, C.Observation(torso_pitch=60))  # a fresh player has played nothing
+    assert [n for _, n, _ in out] == ["push", "plain"]
+    leaf = C.parse({"var": "played", "keyframe": "pull", "min": 1})
+    assert C.mirror(leaf) == leaf and C.parse(C.to_dict(leaf)) == leaf
+    assert C.keyframe_names(parse_motion(m, limits=LIM).items[2].branches[1].condition) == {"pull"}
+
+
 # ------------------------------------------------------------------ waits
 def test_wait_ends_when_the_condition_holds():
     m = motion([kf(0.01, name="w", wait={"until": {"var": "torso_pitch", "max": 45}, "max": 1.0}), kf(0.01, name="n")])
@@ -178,6 +197,11 @@ BAD = [
      "keyframe 0.compensation[0].targets: LHipPitch cannot compensate itself"),
     (motion([kf(0.1, compensation=[{"joint": "LHipPitch", "max": 10, "targets": {"LKneePitch": 1}, "predict": "yes"}])]),
      "keyframe 0.compensation[0].predict: expected true or false"),
+    (motion([kf(0.1, name="a"), {"if": {"var": "played", "keyframe": "b", "min": 1}, "then": [kf(0.1)]}]),
+     "keyframe 1 (block).if: played: no keyframe 'b' in this motion"),
+    (motion([{"if": {"var": "played", "min": 1}, "then": [kf(0.1)]}]), "keyframe 0 (block).if: condition.keyframe: expected a keyframe name"),
+    (motion([{"if": {"var": "torso_pitch", "keyframe": "a", "min": 1}, "then": [kf(0.1, name="a")]}]),
+     "keyframe 0 (block).if: condition.keyframe: not used by 'torso_pitch'"),
 ]
 
 
