@@ -81,8 +81,10 @@ def setpoints(ends: dict, motion: str, shift_mm: float = SHIFT_MM) -> list[dict]
     return rows
 
 
-def _setpoint_spans(text: str, names: set[str]) -> dict[str, tuple[int, int]]:
-    """Keyframe name -> (start, end) character span of its balance.setpoint_mm value in `text`.
+def _setpoint_spans(text: str, names: set[str]) -> dict[str, list[tuple[int, int]]]:
+    """Keyframe name -> (start, end) character spans of its balance.setpoint_mm values in `text`
+    (a name may stand in several branches, as front_fast's ReduceVel_7 does: runs pool them by
+    name, so each gets the pooled setpoint).
 
     Found on the composed YAML node tree (which carries each node's position), so an edit can
     replace just those characters and keep the file's comments, anchors and layout. A setpoint
@@ -96,7 +98,7 @@ def _setpoint_spans(text: str, names: set[str]) -> dict[str, tuple[int, int]]:
                     return v
         return None
 
-    spans: dict[str, tuple[int, int]] = {}
+    spans: dict[str, list[tuple[int, int]]] = defaultdict(list)
 
     def walk(seq):
         for it in seq.value if isinstance(seq, yaml.SequenceNode) else ():
@@ -110,10 +112,10 @@ def _setpoint_spans(text: str, names: set[str]) -> dict[str, tuple[int, int]]:
             name, bal = get(it, "name"), get(it, "balance")
             sp = get(bal, "setpoint_mm") if bal is not None else None
             if name is not None and name.value in names and sp is not None:
-                spans[name.value] = (sp.start_mark.index, sp.end_mark.index)
+                spans[name.value].append((sp.start_mark.index, sp.end_mark.index))
 
     walk(get(root, "keyframes"))
-    return spans
+    return dict(spans)
 
 
 def write(motion: str, rows: list[dict], directory: Path | str = motion_loader.MOTIONS_DIR) -> Path:
@@ -136,11 +138,12 @@ def write(motion: str, rows: list[dict], directory: Path | str = motion_loader.M
         raise motion_loader.MotionError(f"{path.name}: {motion}: no balance.setpoint_mm in keyframe(s) {', '.join(missing)} "
                                         "written in this file (an included keyframe is written in the motion it comes from)")
     edits: dict[tuple[int, int], list[float]] = {}
-    for name, span in spans.items():
-        if span in edits and edits[span] != by_name[name]:
-            raise motion_loader.MotionError(f"{path.name}: {motion}: keyframe {name}: its setpoint_mm is an alias "
-                                            "shared with another keyframe that gets a different value")
-        edits[span] = by_name[name]
+    for name, name_spans in spans.items():
+        for span in name_spans:
+            if span in edits and edits[span] != by_name[name]:
+                raise motion_loader.MotionError(f"{path.name}: {motion}: keyframe {name}: its setpoint_mm is an alias "
+                                                "shared with another keyframe that gets a different value")
+            edits[span] = by_name[name]
     for (start, end), v in sorted(edits.items(), reverse=True):
         text = text[:start] + f"[{v[0]}, {v[1]}]" + text[end:]
     tmp = path.with_name(f".{path.name}.new")

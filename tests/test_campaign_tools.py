@@ -78,3 +78,23 @@ def test_writing_setpoints_keeps_the_files_comments_and_refuses_a_bad_value(tmp_
     with pytest.raises(MotionError, match="no balance.setpoint_mm"):
         write("from_split", [{"keyframe": "NoSuchKeyframe", "setpoint": [0.0, 0.0]}], tmp_path)
     assert yaml.safe_load(after)["name"] == "from_split"
+
+
+def test_a_setpoint_is_written_to_every_keyframe_of_that_name(tmp_path):
+    """front_fast has a ReduceVel_7 in two branches (after PullFeetUnder and not); runs pool their
+    ends by name, so a write must reach both, not silently only the last."""
+    import shutil
+
+    from services import motion_loader
+    from services.setpoints import write
+
+    for p in motion_loader.MOTIONS_DIR.glob("*.yaml"):
+        shutil.copy(p, tmp_path / p.name)
+    before = [k for k in motion_loader.load_dir(tmp_path)["front_fast"].keyframes() if k.name == "ReduceVel_7"]
+    assert len(before) == 2
+    write("front_fast", [{"keyframe": "ReduceVel_7", "setpoint": [3.0, -1.0]}], tmp_path)
+    after = [k for k in motion_loader.load_dir(tmp_path)["front_fast"].keyframes() if k.name == "ReduceVel_7"]
+    assert [tuple(k.balance.setpoint) for k in after] == [(3.0, -1.0), (3.0, -1.0)]
+    from getup_core.joints import INDEX
+    ankle = INDEX["LAnklePitch"]
+    assert [round(float(k.targets[ankle]), 4) for k in after] == [round(float(k.targets[ankle]), 4) for k in before]
