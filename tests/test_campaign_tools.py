@@ -98,3 +98,23 @@ def test_a_setpoint_is_written_to_every_keyframe_of_that_name(tmp_path):
     from getup_core.joints import INDEX
     ankle = INDEX["LAnklePitch"]
     assert [round(float(k.targets[ankle]), 4) for k in after] == [round(float(k.targets[ankle]), 4) for k in before]
+
+
+def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
+    """tools/keyframe_paths.py names a path by the keyframes inside optional blocks, per motion:
+    front_fast's PullFeetUnder and both ReduceVel_7 branches count, its top-level keyframes do not
+    (even where another motion has the same name inside a block)."""
+    import importlib.util
+    from pathlib import Path
+
+    from services import motion_loader
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "keyframe_paths.py"
+    spec = importlib.util.spec_from_file_location("keyframe_paths", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    optional = mod.optional_keyframes(motion_loader.load_dir())
+    fast = {n for m, n in optional if m == "front_fast"}
+    assert fast == {"PullFeetUnder", "ArmsPushBack", "ReduceVel_6", "ReduceVel_7"}
+    top = {it.name for it in motion_loader.load_dir()["front_fast"].items if hasattr(it, "name")}
+    assert not fast & top

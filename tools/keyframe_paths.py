@@ -24,26 +24,28 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from getup_core.keyframes import Block  # noqa: E402
+from services import motion_loader  # noqa: E402
 from services.engine_setup import EngineOptions, load_engine  # noqa: E402
 from services.loop import trial_loop  # noqa: E402
 from services.robot import SimRobot  # noqa: E402
 from services.sim.factory import TrialSpec  # noqa: E402
 
-OPTIONAL = ("legs_far_away", "PullFeetUnder", "ArmsPushBack", "ReduceVel_6", "ReduceVel_7")
 MAX_FRAMES = 800  # 8 s: every first attempt of the front get-ups ends before
 
 
-def starts(spec: dict, options: dict) -> dict[str, tuple[float, float, float]]:
-    """Keyframe name -> (time, fused pitch, pitch rate) where the first attempt began it."""
+def starts(spec: dict, options: dict) -> dict[tuple[str, str], tuple[float, float, float]]:
+    """(motion, keyframe) -> (time, fused pitch, pitch rate) where the first attempt began it, in
+    the order begun."""
     engine = load_engine(EngineOptions(**{**options, "ablate": tuple(options.get("ablate", ()))}))
     robot = SimRobot()
-    out: dict[str, tuple[float, float, float]] = {}
+    out: dict[tuple[str, str], tuple[float, float, float]] = {}
 
     def observe(k, frame, req, status, gt):
         if status.attempt > 1:
             return True
-        n = status.keyframe_name
-        if status.state == "getting_up" and n and n not in out:
+        n = (status.motion.split(" ")[0], status.keyframe_name) if status.motion else None
+        if status.state == "getting_up" and n and n[1] and n not in out:
             out[n] = (round(gt.time, 2), round(math.degrees(frame.torso_pitch), 1), round(math.degrees(frame.gyro[1]), 1))
         return False
     try:
@@ -51,6 +53,19 @@ def starts(spec: dict, options: dict) -> dict[str, tuple[float, float, float]]:
     finally:
         robot.close()
     return out
+
+
+def optional_keyframes(motions) -> set[tuple[str, str]]:
+    """(motion, keyframe) for every keyframe inside an optional block (any branch): the path's
+    steps, read from the motion files rather than listed here (names repeat across motions)."""
+    def walk(items, inside):
+        for it in items:
+            if isinstance(it, Block):
+                for br in it.branches:
+                    yield from walk(br.items, True)
+            elif inside:
+                yield it.name
+    return {(name, n) for name, m in motions.items() for n in walk(m.items, False)}
 
 
 def _one(args):
@@ -71,19 +86,21 @@ def main(argv=None) -> int:
     except (OSError, ValueError, KeyError, TypeError) as e:
         print(f"{a.campaign}: not a campaign JSON with provenance and results[].first_attempt_success ({e})", file=sys.stderr)
         return 2
+    optional = optional_keyframes(motion_loader.load_dir(options.get("motions_dir") or motion_loader.MOTIONS_DIR))  # as written
     with mp.get_context("spawn").Pool(a.workers) as pool:
         paths = pool.map(_one, [(s, options) for s, _, _ in rows])
     count: collections.Counter = collections.Counter()
     for (_, ok, _), kf in zip(rows, paths):
-        count[(tuple(n for n in kf if n in OPTIONAL), ok)] += 1
+        count[(tuple(n for mn, n in kf if (mn, n) in optional), ok)] += 1
     print(f"{a.campaign}: {len(rows)} first attempts by path (optional keyframes played): stood / failed")
     for path in sorted({p for p, _ in count}, key=lambda p: -(count[(p, True)] + count[(p, False)])):
         print(f"  {' > '.join(path) or '(none)'}: {count[(path, True)]} / {count[(path, False)]}")
     if a.seeds:
         for (_, ok, seed), kf in zip(rows, paths):
             if not ok:
-                path = " > ".join(n for n in kf if n in OPTIONAL) or "(none)"
-                print(f"  seed {seed} failed: {path}; ReduceVel_9 {kf.get('ReduceVel_9', '-')}, Sit_10 {kf.get('Sit_10', '-')}"
+                path = " > ".join(n for mn, n in kf if (mn, n) in optional) or "(none)"
+                at = {n: v for (_, n), v in reversed(list(kf.items()))}  # a name's first start
+                print(f"  seed {seed} failed: {path}; ReduceVel_9 {at.get('ReduceVel_9', '-')}, Sit_10 {at.get('Sit_10', '-')}"
                       " (time, pitch, rate)")
     return 0
 
