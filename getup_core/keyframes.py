@@ -557,23 +557,27 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
 
 
 def _check_played(items: tuple, ctx: _Ctx) -> None:
-    """A `played` condition must name a keyframe of this motion (a typo would never hold)."""
-    names = {kf.name for kf in Motion("", items, np.zeros(0), DEFAULT_BOUNDS).keyframes()}
-
-    def check(c: C.Condition | None, where: str) -> None:
-        missing = sorted(C.keyframe_names(c) - names) if c is not None else []
-        if missing:
-            raise ctx.err(where, f"played: no keyframe {missing[0]!r} in this motion")
+    """A `played` condition must name a keyframe of this motion (a typo would never hold). One walk
+    collects the keyframe names and every condition with where it sits; the check follows."""
+    names: set[str] = set()
+    found: list[tuple[C.Condition, str]] = []
 
     def walk(lst) -> None:
         for it in lst:
             if isinstance(it, Block):
                 for k, br in enumerate(it.branches):
-                    check(br.condition, f"keyframe {it.index} (block).{'if' if k == 0 else 'elif/else'}")
+                    if br.condition is not None:  # else has none
+                        found.append((br.condition, f"keyframe {it.index} (block).{'if' if k == 0 else f'elif[{k - 1}].if'}"))
                     walk(br.items)
-            elif it.wait is not None:
-                check(it.wait.until, f"keyframe {it.index} ({it.name}).wait.until")
+            else:
+                names.add(it.name)
+                if it.wait is not None:
+                    found.append((it.wait.until, f"keyframe {it.index} ({it.name}).wait.until"))
     walk(items)
+    for cond, where in found:
+        missing = sorted(C.keyframe_names(cond) - names)
+        if missing:
+            raise ctx.err(where, f"played: no keyframe {missing[0]!r} in this motion")
 
 
 def check_references(motions: dict[str, Motion], sources: dict[str, str]) -> None:

@@ -200,7 +200,8 @@ keyframes:
   # docs/methods.md)
   - if: {var: played, keyframe: PullFeetUnder, min: 1}
     then:
-    - name: ReduceVel_7
+    - &reduce_vel_7  # the else branch merges it with B-Human's ankles
+      name: ReduceVel_7
       duration: 0.3
       head: [-0.0, -30.0]
       left_arm: [60.0, 20.0, null, null, null, null]
@@ -234,39 +235,9 @@ keyframes:
           negative: [-50.0, 2.0, 1.0]
           joints: {}
   else:
-  - name: ReduceVel_7
-    duration: 0.3
-    head: [-0.0, -30.0]
-    left_arm: [60.0, 20.0, null, null, null, null]
-    right_arm: [60.0, -20.0, null, null, null, null]
+  - <<: *reduce_vel_7  # B-Human's ReduceVel_7: the same but for the ankles at -40
     left_leg: [-40.0, 0.0, -65.0, 121.04, -40.0, -10.0]
     right_leg: [null, 0.0, -65.0, 121.47, -40.0, 10.0]
-    abort:
-      pitch: [-60.0, 45.0]
-      roll: [-50.0, 50.0]
-    compensation:
-    - joint: LHipYawPitch
-      min: 0.0
-      max: 20.0
-      targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-    balance:
-      setpoint_mm: [0.0, 0.0]
-      pitch:
-        p: 1.0
-        p_boost_max: 1.0
-        d: 2.0
-        d_boost_max: 0.0
-        positive: [15.0, 2.0, 1.0]
-        negative: [-15.0, 2.0, 1.0]
-        joints: {LAnklePitch: 1.0, RAnklePitch: 1.0, LHipPitch: 1.0, RHipPitch: 1.0, RAnkleRoll: -0.5, LAnkleRoll: 0.5}
-      roll:
-        p: 0.0
-        p_boost_max: 0.0
-        d: 0.0
-        d_boost_max: 0.0
-        positive: [60.0, 2.0, 1.0]
-        negative: [-50.0, 2.0, 1.0]
-        joints: {}
 - name: ReduceVel_9
   duration: 0.3
   head: [0.0, -15.0]

@@ -323,3 +323,27 @@ def test_servo_law_settles_where_the_pd_law_does_for_light_and_heavy_links(inert
     load = load_fraction * full
     q, K, _ = _one_dof(inertia, load)
     assert q == pytest.approx(0.1 - load / K, abs=2e-4)
+
+
+def test_a_snapshot_leaves_the_trial_as_it_was(tmp_path):
+    """Looking must not change what is seen: the snapshot syncs Bullet's free hand rotors for the
+    picture and puts the world back (syncing alone had changed dr seeds' outcomes)."""
+    from services.sim.factory import TrialSpec, build
+    from services.sim.render import snapshot
+
+    def roll(shots: bool):
+        sim, start, _ = build(TrialSpec(scenario="front", seed=5, profile="dr"))
+        target = np.array(start.pose, float)
+        target[INDEX["LWristYaw"]], target[INDEX["RWristYaw"]] = 1.2, -1.2  # the rotors lag the turning wrists
+        req = JointRequest(target, _stiff(1.0))
+        try:
+            for k in range(120):
+                if shots and k % 20 == 10:
+                    snapshot(sim, tmp_path / f"s{k}.png")
+                sim.step(req)
+            return sim.true_joint_angles(), np.asarray(sim.torso_pose()[0])
+        finally:
+            sim.close()
+    (q0, p0), (q1, p1) = roll(False), roll(True)
+    assert len(list(tmp_path.glob("s*.png"))) == 6
+    assert np.array_equal(q0, q1) and np.array_equal(p0, p1)

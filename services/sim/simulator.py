@@ -361,7 +361,9 @@ class Simulator:
 
     def sync_kinematic_joints(self) -> None:
         """Set Bullet's free hand rotors to the hands' state, for anything that looks at Bullet's
-        copy of them (a snapshot); nothing in the dynamics depends on them."""
+        copy of them (a snapshot). They feed no reading, but their inertia is part of Bullet's
+        dynamics: a caller that must not change the trial saves and restores the world around it
+        (render.snapshot does)."""
         self._reset_joints(self.robot, self._kin_ids, targetValues=[[q] for q in self._kin_q],
                            targetVelocities=[[qd] for qd in self._kin_qd])
 
