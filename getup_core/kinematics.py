@@ -253,18 +253,23 @@ def measured_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float
 FEET_LOADED_N = 3.0  # both feet's FSRs together: the soles carry weight
 FEET_COPLANAR_DEG = 5.0  # the two sole normals within this: both soles parallel ...
 FEET_PLANE_M = 0.01  # ... and all eight corners this close to one plane: both soles on it
+FEET_FLOOR_DEG = 10.0  # ... and their plane's normal this close to the fused up (twice the fusion's tilt error)
 _COS_COPLANAR = math.cos(math.radians(FEET_COPLANAR_DEG))
+_COS_FLOOR = math.cos(math.radians(FEET_FLOOR_DEG))
 
 
 def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float,
                             fsr_total: float) -> tuple[np.ndarray, bool]:
     """CoM_foot [mm] with the soles as the reference of "up" where they can be: (estimate, used).
 
-    When the feet carry weight, their two sole normals agree and all eight sole corners lie in one
-    plane (a foot tucked under the seat can be parallel to the other sole, higher up), that plane
-    is the floor, and the CoM projected along its normal needs no torso orientation at
-    all, so the IMU fusion's tilt error (up to 5 deg during a rise) drops out. Elsewhere (sitting,
-    a foot lifted or on its edge) the fused angles give up. The floor normal is gravity's only on
+    When the feet carry weight, their two sole normals agree, all eight sole corners lie in one
+    plane (a foot tucked under the seat can be parallel to the other sole, higher up) and that
+    plane's normal is within FEET_FLOOR_DEG of the fused up, that plane is the floor, and the CoM
+    projected along its normal needs no torso orientation at all, so the IMU fusion's tilt error
+    (up to 5 deg during a rise) drops out. Elsewhere (sitting, a foot lifted or on its edge, both
+    feet on their toes or heels) the fused angles give up. The last case is front_fast's squat: the
+    soles stand parallel but 15-30 deg off the floor, loaded at one end only, and taking their
+    plane as the floor put the CoM 30-40 mm on the wrong side of the support (docs/methods.md). The floor normal is gravity's only on
     level ground (off by the CoM height times tan(slope)). The engine's default
     (`EngineConfig.com_reference`; "fused" selects `measured_com_foot` always): docs/methods.md,
     "CoM_foot". `nao-getup bench kinematics` reports it.
@@ -272,9 +277,12 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     com, corners, (nl, nr) = model.com_soles_normals(q)
     flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > _COS_COPLANAR
     up = nl + nr
+    fused = up_from_angles(pitch, roll)
     if flat:  # parallel is not enough: one plane (a foot tucked under can be parallel, higher up)
-        h = corners @ (up / math.sqrt(float(up @ up)))
-        flat = float(h.max() - h.min()) <= FEET_PLANE_M
+        n = up / math.sqrt(float(up @ up))
+        h = corners @ n
+        # ... and that plane must be the floor: both soles on their toes or heels are one plane too
+        flat = float(h.max() - h.min()) <= FEET_PLANE_M and float(n @ fused) > _COS_FLOOR
     if not flat:
-        up = up_from_angles(pitch, roll)
+        up = fused
     return com_foot(com, corners, up, np.array([1.0, 0.0, 0.0])), flat

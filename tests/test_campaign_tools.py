@@ -118,3 +118,32 @@ def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
     assert fast == {"PullFeetUnder", "ArmsPushBack", "ReduceVel_6", "ReduceVel_7"}
     top = {it.name for it in motion_loader.load_dir()["front_fast"].items if hasattr(it, "name")}
     assert not fast & top
+
+
+def test_the_com_foot_oracle_feeds_the_truth_and_undoes_its_patch():
+    """tools/com_foot_oracle.py: while patched the engine's CoM_foot is the simulator's truth of
+    the frame it was given; afterwards the engine and the robot are as they were."""
+    import importlib.util
+    from pathlib import Path
+
+    from getup_core.engine import GetUpEngine
+    from services.engine_setup import load_engine
+    from services.robot import SimRobot
+    from services.sim.factory import TrialSpec
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "com_foot_oracle.py"
+    spec = importlib.util.spec_from_file_location("com_foot_oracle", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    before = (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot)
+    undo = mod.with_true_com_foot()
+    robot, engine = SimRobot(), load_engine()
+    try:
+        frame = robot.reset(TrialSpec(scenario="standing", seed=3, profile="lab"))
+        for _ in range(5):
+            frame = robot.step(engine.step(frame)[0])
+        assert np.array_equal(engine.estimate_com_foot(frame), np.asarray(robot.sim.true_com_foot(), float))
+    finally:
+        undo()
+        robot.close()
+    assert (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot) == before

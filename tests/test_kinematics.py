@@ -163,3 +163,9 @@ def test_the_engine_takes_the_feet_reference_by_default():
     lifted[INDEX["LHipPitch"]], lifted[INDEX["LKneePitch"]], lifted[INDEX["LAnklePitch"]] = np.radians([-30.0, 60.0, -30.0])
     cf2, used2 = feet_reference_com_foot(body, lifted, f.torso_pitch, f.torso_roll, 48.0)
     assert not used2 and np.allclose(cf2, measured_com_foot(body, lifted, f.torso_pitch, f.torso_roll))
+    # Both soles parallel and loaded but 20 deg off the fused up (the squat's robot on its toes or
+    # heels): their plane is not the floor, the fused angles give up.
+    tipped, used3 = feet_reference_com_foot(body, q, np.radians(20.0), 0.0, 48.0)
+    assert not used3 and np.allclose(tipped, measured_com_foot(body, q, np.radians(20.0), 0.0))
+    _, used4 = feet_reference_com_foot(body, q, np.radians(9.0), 0.0, 48.0)
+    assert used4, "within 10 deg (the fusion's tilt error): the soles stay the reference"

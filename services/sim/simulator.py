@@ -521,10 +521,13 @@ class Simulator:
         return tuple(sorted({self.link_names[cp[3]] for cp in self.ground_contacts()}))
 
     def com(self) -> np.ndarray:
+        """Whole-body CoM [m] from the links' current poses (forward kinematics recomputed: Bullet's
+        cached link frames lag the last step until something asks for them, so a first call after a
+        step and a second one read different CoMs)."""
         c = self.client
         n = c.getNumJoints(self.robot)
         pts = [np.array(c.getBasePositionAndOrientation(self.robot)[0])]
-        for st in c.getLinkStates(self.robot, list(range(n))):
+        for st in c.getLinkStates(self.robot, list(range(n)), computeForwardKinematics=True):
             pts.append(np.array(st[0]))
         return (self.masses[:, None] * np.array(pts)).sum(0) / self.total_mass
 
