@@ -325,13 +325,13 @@ def test_servo_law_settles_where_the_pd_law_does_for_light_and_heavy_links(inert
     assert q == pytest.approx(0.1 - load / K, abs=2e-4)
 
 
-def test_a_snapshot_leaves_the_trial_as_it_was(tmp_path):
+def test_looking_leaves_the_trial_as_it_was(tmp_path):
     """Looking must not change what is seen: the snapshot syncs Bullet's free hand rotors for the
     picture and puts the world back (syncing alone had changed dr seeds' outcomes)."""
     from services.sim.factory import TrialSpec, build
     from services.sim.render import snapshot
 
-    def roll(shots: bool):
+    def roll(shots: bool, look=None):
         sim, start, _ = build(TrialSpec(scenario="front", seed=5, profile="dr"))
         target = np.array(start.pose, float)
         target[INDEX["LWristYaw"]], target[INDEX["RWristYaw"]] = 1.2, -1.2  # the rotors lag the turning wrists
@@ -340,6 +340,8 @@ def test_a_snapshot_leaves_the_trial_as_it_was(tmp_path):
             for k in range(120):
                 if shots and k % 20 == 10:
                     snapshot(sim, tmp_path / f"s{k}.png")
+                if look is not None:
+                    look(sim)
                 sim.step(req)
             return sim.true_joint_angles(), np.asarray(sim.torso_pose()[0])
         finally:
@@ -347,3 +349,7 @@ def test_a_snapshot_leaves_the_trial_as_it_was(tmp_path):
     (q0, p0), (q1, p1) = roll(False), roll(True)
     assert len(list(tmp_path.glob("s*.png"))) == 6
     assert np.array_equal(q0, q1) and np.array_equal(p0, p1)
+    # Reading the truth's CoM, CoM_foot and sole corners every frame (traces, the bus's truth
+    # detail, bench kinematics) asks Bullet for fresh link frames: the same trial too.
+    q2, p2 = roll(False, look=lambda sim: (sim.ground_truth(with_com=True), sim.true_com_foot()))
+    assert np.array_equal(q0, q2) and np.array_equal(p0, p2)

@@ -19,11 +19,9 @@ def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: 
     import matplotlib.pyplot as plt
 
     # Bullet's hand joints are free rotors while stepping: the picture shows the hands' state, and
-    # the world is put back exactly as it was afterwards, so a trial with snapshots is the same
-    # trial as without (the free rotors' inertia is part of the dynamics; syncing them alone had
-    # changed seeds' outcomes).
-    saved = sim.client.saveState()
-    try:
+    # the world is put back as it was afterwards (Simulator.unobserved), so a trial with snapshots
+    # is the same trial as without.
+    with sim.unobserved():
         sim.sync_kinematic_joints()
         pos, _ = sim.torso_pose()
         target = [float(pos[0]), float(pos[1]), 0.2]
@@ -32,9 +30,6 @@ def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: 
         proj = sim.client.computeProjectionMatrixFOV(50.0, width / height, 0.05, 5.0)
         img = sim.client.getCameraImage(width, height, view, proj, renderer=pb.ER_TINY_RENDERER,
                                         lightDirection=[0.3, 0.4, 1.0], shadow=0)
-    finally:
-        sim.client.restoreState(stateId=saved)
-        sim.client.removeState(saved)
     rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

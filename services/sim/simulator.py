@@ -20,6 +20,7 @@ import math
 import os
 import tempfile
 import time as _time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -362,8 +363,7 @@ class Simulator:
     def sync_kinematic_joints(self) -> None:
         """Set Bullet's free hand rotors to the hands' state, for anything that looks at Bullet's
         copy of them (a snapshot). They feed no reading, but their inertia is part of Bullet's
-        dynamics: a caller that must not change the trial saves and restores the world around it
-        (render.snapshot does)."""
+        dynamics: call it inside `unobserved` (render.snapshot does)."""
         self._reset_joints(self.robot, self._kin_ids, targetValues=[[q] for q in self._kin_q],
                            targetVelocities=[[qd] for qd in self._kin_qd])
 
@@ -520,15 +520,30 @@ class Simulator:
     def contact_links(self) -> tuple[str, ...]:
         return tuple(sorted({self.link_names[cp[3]] for cp in self.ground_contacts()}))
 
+    @contextmanager
+    def unobserved(self):
+        """Look at Bullet's world without changing it. Forward kinematics on request
+        (computeForwardKinematics) refreshes the links' and colliders' frames, which the next step
+        starts from, and syncing the free hand rotors moves inertia: either changes the trial (dr
+        seed 7037 took another path under snapshots; lockstep over the bus parted from in-process
+        when the truth's CoM asked for fresh frames). Inside, anything goes; afterwards the world is
+        as it was, bit for bit (tests/test_actuators.py)."""
+        saved = self.client.saveState()
+        try:
+            yield
+        finally:
+            self.client.restoreState(stateId=saved)
+            self.client.removeState(saved)
+
     def com(self) -> np.ndarray:
-        """Whole-body CoM [m] from the links' current poses (forward kinematics recomputed: Bullet's
-        cached link frames lag the last step until something asks for them, so a first call after a
-        step and a second one read different CoMs)."""
+        """Whole-body CoM [m] from the links' current poses: forward kinematics recomputed (Bullet's
+        cached link frames lag the last step until something asks for them) inside `unobserved`."""
         c = self.client
         n = c.getNumJoints(self.robot)
-        pts = [np.array(c.getBasePositionAndOrientation(self.robot)[0])]
-        for st in c.getLinkStates(self.robot, list(range(n)), computeForwardKinematics=True):
-            pts.append(np.array(st[0]))
+        with self.unobserved():
+            pts = [np.array(c.getBasePositionAndOrientation(self.robot)[0])]
+            for st in c.getLinkStates(self.robot, list(range(n)), computeForwardKinematics=True):
+                pts.append(np.array(st[0]))
         return (self.masses[:, None] * np.array(pts)).sum(0) / self.total_mass
 
     def true_angles(self) -> tuple[float, float]:
@@ -548,9 +563,10 @@ class Simulator:
         """The 8 sole corners (left foot first) in the world [m], from Bullet's foot link poses."""
         c = self.client
         corners = []
-        for side, foot in (("left", 0), ("right", 1)):
-            st = c.getLinkState(self.robot, self.foot_links[side], computeForwardKinematics=True)
-            corners.append(np.asarray(st[4]) + self._sole[foot] @ _quat_matrix(st[5]).T)
+        with self.unobserved():
+            for side, foot in (("left", 0), ("right", 1)):
+                st = c.getLinkState(self.robot, self.foot_links[side], computeForwardKinematics=True)
+                corners.append(np.asarray(st[4]) + self._sole[foot] @ _quat_matrix(st[5]).T)
         return np.concatenate(corners)
 
     def true_com_foot(self) -> np.ndarray:
