@@ -522,12 +522,12 @@ class Simulator:
 
     @contextmanager
     def unobserved(self):
-        """Look at Bullet's world without changing it. Forward kinematics on request
-        (computeForwardKinematics) refreshes the links' and colliders' frames, which the next step
-        starts from, and syncing the free hand rotors moves inertia: either changes the trial (dr
-        seed 7037 took another path under snapshots; lockstep over the bus parted from in-process
-        when the truth's CoM asked for fresh frames). Inside, anything goes; afterwards the world is
-        as it was, bit for bit (tests/test_actuators.py)."""
+        """Look at Bullet's world without changing it. Syncing the free hand rotors for a snapshot
+        moves their inertia and changed trials (dr seed 7037 took another path under snapshots).
+        Forward kinematics on request (computeForwardKinematics, for the truth's link frames) was
+        measured to leave a trial bit for bit, and runs inside as well, at the cost of a saved
+        state per read. Inside, anything goes; afterwards the world is as it was
+        (tests/test_actuators.py)."""
         saved = self.client.saveState()
         try:
             yield
