@@ -274,15 +274,22 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     (`EngineConfig.com_reference`; "fused" selects `measured_com_foot` always): docs/methods.md,
     "CoM_foot". `nao-getup bench kinematics` reports it.
     """
-    com, corners, (nl, nr) = model.com_soles_normals(q)
-    flat = fsr_total > FEET_LOADED_N and float(nl @ nr) > _COS_COPLANAR
-    up = nl + nr
+    com, corners, n = soles_plane(model, q, fsr_total)
     fused = up_from_angles(pitch, roll)
-    if flat:  # parallel is not enough: one plane (a foot tucked under can be parallel, higher up)
-        n = up / math.sqrt(float(up @ up))
-        h = corners @ n
-        # ... and that plane must be the floor: both soles on their toes or heels are one plane too
-        flat = float(h.max() - h.min()) <= FEET_PLANE_M and float(n @ fused) > _COS_FLOOR
-    if not flat:
-        up = fused
-    return com_foot(com, corners, up, np.array([1.0, 0.0, 0.0])), flat
+    # ... and that plane must be the floor: both soles on their toes or heels are one plane too
+    flat = n is not None and float(n @ fused) > _COS_FLOOR
+    return com_foot(com, corners, n if flat else fused, np.array([1.0, 0.0, 0.0])), flat
+
+
+def soles_plane(model: BodyModel, q: np.ndarray, fsr_total: float) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """(CoM, sole corners, the soles' plane normal or None): the normal where both feet carry
+    weight, their sole normals agree and all eight corners lie in one plane (parallel is not
+    enough: a foot tucked under can be parallel, higher up). Whether that plane is the floor is
+    the caller's question (`feet_reference_com_foot` asks the fused up; bench kinematics the truth)."""
+    com, corners, (nl, nr) = model.com_soles_normals(q)
+    if not (fsr_total > FEET_LOADED_N and float(nl @ nr) > _COS_COPLANAR):
+        return com, corners, None
+    up = nl + nr
+    n = up / math.sqrt(float(up @ up))
+    h = corners @ n
+    return com, corners, (n if float(h.max() - h.min()) <= FEET_PLANE_M else None)

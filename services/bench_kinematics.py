@@ -38,8 +38,8 @@ def _tilt_deg(corners: np.ndarray, up: np.ndarray) -> float:
 def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile: str = "none") -> dict:
     """Per-frame errors [mm] (both soles within the support band) of the three estimates, which
     frames stood, and each frame's sole-corner height spread [m] (`spread`, to pick a tighter band)."""
-    from getup_core.kinematics import (FEET_COPLANAR_DEG, FEET_LOADED_N, FEET_PLANE_M, SUPPORT_TOLERANCE_M, BodyModel,
-                                       com_foot, feet_reference_com_foot, measured_com_foot)
+    from getup_core.kinematics import (SUPPORT_TOLERANCE_M, BodyModel, com_foot, feet_reference_com_foot,
+                                       measured_com_foot, soles_plane)
     from services import figures as F
     from services.engine_setup import load_engine
     from services.loop import trial_loop
@@ -53,19 +53,16 @@ def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile:
 
     def observe(k, f, req, st, gt) -> bool:
         sim = robot.sim
-        h = sim.true_sole_corners() @ sim.up
+        true_corners = sim.true_sole_corners()
+        h = true_corners @ sim.up
         truth = sim.true_com_foot()
         fsr = float(f.fsr_left.sum() + f.fsr_right.sum())
         if h.max() - h.min() > SUPPORT_TOLERANCE_M:
             # Both soles loaded, parallel and in one plane, but that plane off the floor (on the
-            # toes or heels): the sole plane as the floor against the engine's estimate.
-            com, corners, (nl, nr) = body.com_soles_normals(f.q)
-            n = (nl + nr) / np.linalg.norm(nl + nr)
-            hs = corners @ n
-            # (the soles' true tilt off the floor [deg], from the sim; 10-45: on the feet, not lying)
-            tilt = _tilt_deg(sim.true_sole_corners(), sim.up)
-            if fsr > FEET_LOADED_N and float(nl @ nr) > math.cos(math.radians(FEET_COPLANAR_DEG)) \
-                    and float(hs.max() - hs.min()) <= FEET_PLANE_M and TILTED_DEG[0] <= tilt <= TILTED_DEG[1]:
+            # toes or heels; the true tilt 10-45 deg, not lying): the sole plane as the floor
+            # against the engine's estimate.
+            com, corners, n = soles_plane(body, f.q, fsr)
+            if n is not None and TILTED_DEG[0] <= _tilt_deg(true_corners, sim.up) <= TILTED_DEG[1]:
                 cf, _ = feet_reference_com_foot(body, f.q, f.torso_pitch, f.torso_roll, fsr)
                 tilted.append(float(np.hypot(*(cf - truth))))
                 plane.append(float(np.hypot(*(com_foot(com, corners, n, np.array([1.0, 0.0, 0.0])) - truth))))
