@@ -274,15 +274,15 @@ def feet_reference_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll:
     (`EngineConfig.com_reference`; "fused" selects `measured_com_foot` always): docs/methods.md,
     "CoM_foot". `nao-getup bench kinematics` reports it.
     """
-    com, corners, n = soles_plane(model, q, fsr_total)
+    com, corners, up = soles_plane(model, q, fsr_total)
     fused = up_from_angles(pitch, roll)
     # ... and that plane must be the floor: both soles on their toes or heels are one plane too
-    flat = n is not None and float(n @ fused) > _COS_FLOOR
-    return com_foot(com, corners, n if flat else fused, np.array([1.0, 0.0, 0.0])), flat
+    flat = up is not None and float((up / math.sqrt(float(up @ up))) @ fused) > _COS_FLOOR
+    return com_foot(com, corners, up if flat else fused, np.array([1.0, 0.0, 0.0])), flat
 
 
 def soles_plane(model: BodyModel, q: np.ndarray, fsr_total: float) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
-    """(CoM, sole corners, the soles' plane normal or None): the normal where both feet carry
+    """(CoM, sole corners, the sum of the two sole normals or None): the sum where both feet carry
     weight, their sole normals agree and all eight corners lie in one plane (parallel is not
     enough: a foot tucked under can be parallel, higher up). Whether that plane is the floor is
     the caller's question (`feet_reference_com_foot` asks the fused up; bench kinematics the truth)."""
@@ -290,6 +290,5 @@ def soles_plane(model: BodyModel, q: np.ndarray, fsr_total: float) -> tuple[np.n
     if not (fsr_total > FEET_LOADED_N and float(nl @ nr) > _COS_COPLANAR):
         return com, corners, None
     up = nl + nr
-    n = up / math.sqrt(float(up @ up))
-    h = corners @ n
-    return com, corners, (n if float(h.max() - h.min()) <= FEET_PLANE_M else None)
+    h = corners @ (up / math.sqrt(float(up @ up)))
+    return com, corners, (up if float(h.max() - h.min()) <= FEET_PLANE_M else None)

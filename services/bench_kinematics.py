@@ -61,8 +61,9 @@ def com_foot_errors(scenario: str, seed: int = 0, seconds: float = 6.0, profile:
             # Both soles loaded, parallel and in one plane, but that plane off the floor (on the
             # toes or heels; the true tilt 10-45 deg, not lying): the sole plane as the floor
             # against the engine's estimate.
-            com, corners, n = soles_plane(body, f.q, fsr)
-            if n is not None and TILTED_DEG[0] <= _tilt_deg(true_corners, sim.up) <= TILTED_DEG[1]:
+            com, corners, up = soles_plane(body, f.q, fsr)
+            if up is not None and TILTED_DEG[0] <= _tilt_deg(true_corners, sim.up) <= TILTED_DEG[1]:
+                n = up / np.linalg.norm(up)
                 cf, _ = feet_reference_com_foot(body, f.q, f.torso_pitch, f.torso_roll, fsr)
                 tilted.append(float(np.hypot(*(cf - truth))))
                 plane.append(float(np.hypot(*(com_foot(com, corners, n, np.array([1.0, 0.0, 0.0])) - truth))))
