@@ -84,6 +84,51 @@ keyframes:
     min: -1.0
     max: -15.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
+# Reswing (2026-12-22, not B-Human's): a robot whose swing left it in a pike on its head, torso
+# still pitched 103 deg or more when ArmPushing_4's wait ran out, hangs on all fours after
+# PullFeetUnder and falls onto its face in PushingWithArmsFromGround_5 (dr seeds 7000-7399: 4 of 4;
+# every robot that stood was at 99 deg or less). It lies down into ErrorPhase_2's pose and swings
+# again (docs/methods.md)
+- if: {var: torso_pitch, min: 103.0}
+  then:
+  - name: Reswing_2
+    duration: 0.4
+    head: [0.0, -30.0]
+    left_arm: [-13.9, 68.2, -119.5, -65.0, -90.0, 0.0]
+    right_arm: [-13.5, -67.9, 119.5, 65.0, 90.0, 0.0]
+    left_leg: [0.3, -1.6, -57.6, 41.7, -68.0, 4.5]
+    right_leg: [null, -0.6, -57.2, 42.7, -67.97, 0.3]
+    abort:
+      pitch: [-10.0, 180.0]
+      roll: [-90.0, 90.0]
+  - name: Reswing_3
+    duration: 0.35
+    head: [0.0, -30.0]
+    left_arm: [-39.64, -3.87, -90.62, -88.07, -87.54, 0.0]
+    right_arm: [-39.39, 16.61, 103.36, 80.51, 84.37, 0.0]
+    left_leg: [-28.4, -17.52, -88.0, -5.29, -10.54, -20.8]
+    right_leg: [null, 17.52, -88.0, -5.9, -10.54, 20.8]
+    stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
+      RElbowRoll: 1.0}
+    abort:
+      pitch: [-10.0, 180.0]
+      roll: [-90.0, 90.0]
+  - name: Reswing_4
+    duration: 0.25
+    head: [-0.0, -30.0]
+    left_arm: [0.0, 0.7, -119.5, -2.0, -89.12, 0.0]
+    right_arm: [0.0, 5.36, 117.33, 2.0, 87.19, 0.0]
+    left_leg: [-54.24, -19.8, -87.05, 97.72, -23.53, 5.0]
+    right_leg: [null, 19.37, -88.0, 82.78, 8.0, 6.92]
+    stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
+      RElbowRoll: 1.0}
+    abort:
+      pitch: [-10.0, 180.0]
+      roll: [-90.0, 90.0]
+    wait:
+      until: {var: torso_pitch, max: 70.0}
+      max: 0.41
+      cancel: null
 # PullFeetUnder also for a slow riser (2026-12-21, not B-Human's): a robot whose push wait ran out
 # at 70-73 deg, or held barely, rising at less than 42 deg/s, tips back out of the squat later
 # (ReduceVel_7 to Sit_10); with its feet pulled under first it stands (dr seeds 7000-7199: 5 gained,

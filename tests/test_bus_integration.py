@@ -98,12 +98,14 @@ def test_lockstep_over_the_bus_equals_in_process(tmp_path):
 
 
 def test_bus_proxy_robot_runs_the_same_trial_loop(tmp_path):
-    """BusRobot (the Robot protocol over the bus) under the one trial loop equals SimRobot."""
+    """BusRobot (the Robot protocol over the bus) under the one trial loop equals SimRobot. The
+    lockstep timeout is long (30 s): on a loaded machine a request later than the default 2 s
+    counts a miss and runs the last request, and that is a latency figure, not this test's."""
     from services.bus.proxy import BusRobot
 
     frames = 120
     spec = TrialSpec(scenario="front", seed=4)
-    with system(tmp_path, [("sim", SIM, ["--robots", "1", "--mode", "lockstep"])]) as (s, session):
+    with system(tmp_path, [("sim", SIM, ["--robots", "1", "--mode", "lockstep", "--lockstep-timeout", "30"])]) as (s, session):
         start_all(s)
         time.sleep(1.0)
         robot = BusRobot(session, "r1", timeout=30.0)
