@@ -102,8 +102,8 @@ def test_a_setpoint_is_written_to_every_keyframe_of_that_name(tmp_path):
 
 def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
     """tools/keyframe_paths.py names a path by the keyframes inside optional blocks, per motion:
-    front_fast's PullFeetUnder and both ReduceVel_7 branches count, its top-level keyframes do not
-    (even where another motion has the same name inside a block)."""
+    front_fast's PullFeetUnder, both ReduceVel_7 branches and the Reswing backup count, its
+    top-level keyframes do not (even where another motion has the same name inside a block)."""
     import importlib.util
     from pathlib import Path
 
@@ -115,7 +115,7 @@ def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
     spec.loader.exec_module(mod)
     optional = mod.optional_keyframes(motion_loader.load_dir())
     fast = {n for m, n in optional if m == "front_fast"}
-    assert fast == {"PullFeetUnder", "ArmsPushBack", "ReduceVel_6", "ReduceVel_7"}
+    assert fast == {"PullFeetUnder", "ArmsPushBack", "ReduceVel_6", "ReduceVel_7", "Reswing_2", "Reswing_3", "Reswing_4"}
     top = {it.name for it in motion_loader.load_dir()["front_fast"].items if hasattr(it, "name")}
     assert not fast & top
 
