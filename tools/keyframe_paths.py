@@ -93,7 +93,8 @@ def main(argv=None) -> int:
     for (_, ok, _), kf in zip(rows, paths):
         count[(tuple(n for mn, n in kf if (mn, n) in optional), ok)] += 1
     print(f"{a.campaign}: {len(rows)} first attempts by path (optional keyframes played): stood / failed")
-    for path in sorted({p for p, _ in count}, key=lambda p: -(count[(p, True)] + count[(p, False)])):
+    # most first attempts first; ties by the path itself (a set's order changes with the hash seed)
+    for path in sorted({p for p, _ in count}, key=lambda p: (-(count[(p, True)] + count[(p, False)]), p)):
         print(f"  {' > '.join(path) or '(none)'}: {count[(path, True)]} / {count[(path, False)]}")
     if a.seeds:
         for (_, ok, seed), kf in zip(rows, paths):
