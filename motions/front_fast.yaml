@@ -36,7 +36,8 @@ keyframes:
   abort:
     pitch: [-10.0, 180.0]
     roll: [-90.0, 90.0]
-- name: ErrorPhase_2
+- &error_phase_2
+  name: ErrorPhase_2
   duration: 0.2
   head: [0.0, -30.0]
   left_arm: [-13.9, 68.2, -119.5, -65.0, -90.0, 0.0]
@@ -46,7 +47,8 @@ keyframes:
   abort:
     pitch: [-10.0, 180.0]
     roll: [-90.0, 90.0]
-- name: ArmPushing_3
+- &arm_pushing_3
+  name: ArmPushing_3
   # 0.35 s (B-Human: 0.25): the arms swing up under the body here; at the arms' identified
   # torque a faster swing leaves them no torque on the motor's speed line (docs/methods.md)
   duration: 0.35
@@ -63,15 +65,16 @@ keyframes:
     min: -1.0
     max: -15.0
     targets: {LHipPitch: 1.0, RHipPitch: 1.0}
-- name: ArmPushing_4
+- &arm_pushing_4
+  name: ArmPushing_4
   duration: 0.25
   head: [-0.0, -30.0]
   left_arm: [0.0, 0.7, -119.5, -2.0, -89.12, 0.0]
   right_arm: [0.0, 5.36, 117.33, 2.0, 87.19, 0.0]
   left_leg: [-54.24, -19.8, -87.05, 97.72, -23.53, 5.0]
   right_leg: [null, 19.37, -88.0, 82.78, 8.0, 6.92]
-  stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
-    RElbowRoll: 1.0}
+  stiffness: &stiff_arms {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0,
+    RElbowYaw: 1.0, RElbowRoll: 1.0}
   abort:
     pitch: [-10.0, 160.0]
     roll: [-90.0, 90.0]
@@ -90,45 +93,21 @@ keyframes:
 # every robot that stood was at 99 deg or less). It lies down into ErrorPhase_2's pose and swings
 # again (docs/methods.md)
 - if: {var: torso_pitch, min: 103.0}
-  then:
-  - name: Reswing_2
+  then:  # the three poses merged from their keyframes above; only what differs is written here
+  - <<: *error_phase_2
+    name: Reswing_2
     duration: 0.4
-    head: [0.0, -30.0]
-    left_arm: [-13.9, 68.2, -119.5, -65.0, -90.0, 0.0]
-    right_arm: [-13.5, -67.9, 119.5, 65.0, 90.0, 0.0]
-    left_leg: [0.3, -1.6, -57.6, 41.7, -68.0, 4.5]
-    right_leg: [null, -0.6, -57.2, 42.7, -67.97, 0.3]
-    abort:
+  - <<: *arm_pushing_3
+    name: Reswing_3
+    stiffness: *stiff_arms
+    abort: &reswing_abort  # the motion's own bounds (a pike on the head is above ArmPushing's 160 deg)
       pitch: [-10.0, 180.0]
       roll: [-90.0, 90.0]
-  - name: Reswing_3
-    duration: 0.35
-    head: [0.0, -30.0]
-    left_arm: [-39.64, -3.87, -90.62, -88.07, -87.54, 0.0]
-    right_arm: [-39.39, 16.61, 103.36, 80.51, 84.37, 0.0]
-    left_leg: [-28.4, -17.52, -88.0, -5.29, -10.54, -20.8]
-    right_leg: [null, 17.52, -88.0, -5.9, -10.54, 20.8]
-    stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
-      RElbowRoll: 1.0}
-    abort:
-      pitch: [-10.0, 180.0]
-      roll: [-90.0, 90.0]
-  - name: Reswing_4
-    duration: 0.25
-    head: [-0.0, -30.0]
-    left_arm: [0.0, 0.7, -119.5, -2.0, -89.12, 0.0]
-    right_arm: [0.0, 5.36, 117.33, 2.0, 87.19, 0.0]
-    left_leg: [-54.24, -19.8, -87.05, 97.72, -23.53, 5.0]
-    right_leg: [null, 19.37, -88.0, 82.78, 8.0, 6.92]
-    stiffness: {LShoulderPitch: 1.0, LShoulderRoll: 1.0, LElbowYaw: 1.0, LElbowRoll: 1.0, RShoulderPitch: 1.0, RShoulderRoll: 1.0, RElbowYaw: 1.0,
-      RElbowRoll: 1.0}
-    abort:
-      pitch: [-10.0, 180.0]
-      roll: [-90.0, 90.0]
-    wait:
-      until: {var: torso_pitch, max: 70.0}
-      max: 0.41
-      cancel: null
+    compensation: []  # none (as tuned; ArmPushing_3 and _4 compensate the HipYawPitch lag)
+  - <<: *arm_pushing_4
+    name: Reswing_4
+    abort: *reswing_abort
+    compensation: []
 # PullFeetUnder also for a slow riser (2026-12-21, not B-Human's): a robot whose push wait ran out
 # at 70-73 deg, or held barely, rising at less than 42 deg/s, tips back out of the squat later
 # (ReduceVel_7 to Sit_10); with its feet pulled under first it stands (dr seeds 7000-7199: 5 gained,
