@@ -524,10 +524,10 @@ class Simulator:
     def unobserved(self):
         """Look at Bullet's world without changing it. Syncing the free hand rotors for a snapshot
         moves their inertia and changed trials (dr seed 7037 took another path under snapshots).
-        Forward kinematics on request (computeForwardKinematics, for the truth's link frames) was
-        measured to leave a trial bit for bit, and runs inside as well, at the cost of a saved
-        state per read. Inside, anything goes; afterwards the world is as it was
-        (tests/test_actuators.py)."""
+        Inside, anything goes; afterwards the world is as it was (tests/test_actuators.py). It
+        costs about 2 ms (a saved and a restored state, more than a physics step), so the truth's
+        reads do not use it: forward kinematics on request (computeForwardKinematics) leaves a
+        trial bit for bit (the same test)."""
         saved = self.client.saveState()
         try:
             yield
@@ -537,13 +537,13 @@ class Simulator:
 
     def com(self) -> np.ndarray:
         """Whole-body CoM [m] from the links' current poses: forward kinematics recomputed (Bullet's
-        cached link frames lag the last step until something asks for them) inside `unobserved`."""
+        cached link frames lag the last step until something asks for them; that leaves the trial
+        as it is, see `unobserved`)."""
         c = self.client
         n = c.getNumJoints(self.robot)
-        with self.unobserved():
-            pts = [np.array(c.getBasePositionAndOrientation(self.robot)[0])]
-            for st in c.getLinkStates(self.robot, list(range(n)), computeForwardKinematics=True):
-                pts.append(np.array(st[0]))
+        pts = [np.array(c.getBasePositionAndOrientation(self.robot)[0])]
+        for st in c.getLinkStates(self.robot, list(range(n)), computeForwardKinematics=True):
+            pts.append(np.array(st[0]))
         return (self.masses[:, None] * np.array(pts)).sum(0) / self.total_mass
 
     def true_angles(self) -> tuple[float, float]:
@@ -563,10 +563,9 @@ class Simulator:
         """The 8 sole corners (left foot first) in the world [m], from Bullet's foot link poses."""
         c = self.client
         corners = []
-        with self.unobserved():
-            for side, foot in (("left", 0), ("right", 1)):
-                st = c.getLinkState(self.robot, self.foot_links[side], computeForwardKinematics=True)
-                corners.append(np.asarray(st[4]) + self._sole[foot] @ _quat_matrix(st[5]).T)
+        for side, foot in (("left", 0), ("right", 1)):
+            st = c.getLinkState(self.robot, self.foot_links[side], computeForwardKinematics=True)
+            corners.append(np.asarray(st[4]) + self._sole[foot] @ _quat_matrix(st[5]).T)
         return np.concatenate(corners)
 
     def true_com_foot(self) -> np.ndarray:
