@@ -83,6 +83,65 @@ class BodyModel:
     def total_mass(self) -> float:
         return self.torso_mass + float(self.mass.sum())
 
+    @classmethod
+    def from_figures(cls, figures: dict) -> "ArmGeometry":
+        k = figures["kinematic_lengths"]
+        return cls(k["ShoulderOffsetY"], k["ShoulderOffsetZ"], k["UpperArmLength"], k["ElbowOffsetY"],
+                   k["LowerArmLength"], k["HandOffsetX"])
+
+
+def _rot(axis: str, a: float) -> np.ndarray:
+    c, s = math.cos(a), math.sin(a)
+    if axis == "x":
+        return np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+    if axis == "y":
+        return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]])
+
+
+def hand_position(q: np.ndarray, side: str, g: ArmGeometry = ArmGeometry()) -> np.ndarray:
+    """Hand (wrist + HandOffsetX) position in the torso frame [m], from measured angles."""
+    s = 1.0 if side == "left" else -1.0
+    p = "L" if side == "left" else "R"
+    R = _rot("y", q[INDEX[p + "ShoulderPitch"]]) @ _rot("z", q[INDEX[p + "ShoulderRoll"]])
+    pos = np.array([0.0, s * g.shoulder_y, g.shoulder_z]) + R @ np.array([g.upper_arm, s * g.elbow_y, 0.0])
+    R = R @ _rot("x", q[INDEX[p + "ElbowYaw"]]) @ _rot("z", q[INDEX[p + "ElbowRoll"]])
+    return pos + R @ np.array([g.lower_arm + g.hand_x, 0.0, 0.0])
+
+
+# ------------------------------------------------------------------ whole body: CoM and soles
+def _skew(a: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class BodyModel:
+    """The NAO's kinematic tree and link masses, as arrays for a fast forward pass.
+
+    Built from the robot's figures (`from_figures`, the dict the shell loads from
+    urdf/nao_v5_figures.yaml), so the controller and the simulator share one source of truth
+    without the controller loading the simulator. The tree is stored as its five chains from the
+    torso (head, arms, legs), padded to one depth, and all chains advance together one joint per
+    step: a numpy call per joint would cost a large part of the controller's 10 ms budget share.
+    """
+
+    joints: tuple[tuple[str, ...], ...]  # per chain, the joint names from the torso outwards
+    motor: np.ndarray  # (C, D) index of each joint's angle in the MOTORS vector
+    valid: np.ndarray  # (C, D) 1.0 for a real joint, 0.0 for padding
+    origin: np.ndarray  # (C, D, 3, 1) joint origin in the parent frame [m]
+    K: np.ndarray  # (C, D, 3, 3) skew matrix of the unit axis
+    K2: np.ndarray  # (C, D, 3, 3) K @ K
+    mass: np.ndarray  # (C, D) mass of each joint's child link (0 for padding) [kg]
+    com: np.ndarray  # (C, D, 3, 1) child link CoM in its frame [m]
+    torso_mass: float
+    torso_com: np.ndarray  # (3,)
+    feet: tuple[tuple[int, int], tuple[int, int]]  # (chain, depth) of the left and right foot links
+    sole: np.ndarray  # (2, 4, 3) sole corners in the foot frames (left, right) [m]
+
+    @cached_property
+    def total_mass(self) -> float:
+        return self.torso_mass + float(self.mass.sum())
+
     @cached_property
     def _mass_row(self) -> np.ndarray:
         """The link masses as one (1, C*D) row: the CoM's weighted sum is then one np.dot."""
@@ -134,22 +193,54 @@ class BodyModel:
                    torso_com=np.array([float(v) for v in links["torso"]["com"]]),
                    feet=(where["l_ankle"], where["r_ankle"]), sole=np.stack([left, right]))
 
-    def frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(R, p): each joint's child frame, rotation (C, D, 3, 3) and origin (C, D, 3, 1), in the
-        torso frame, from MOTORS-ordered angles."""
+    @cached_property
+    def _joint_T(self) -> np.ndarray:
+        """(C, D, 4, 4): each joint's homogeneous transform at angle 0 (the origin; the rotation
+        part is filled per frame)."""
+        T = np.zeros(self.valid.shape + (4, 4))
+        T[..., :3, 3] = self.origin[..., 0]
+        T[..., 3, 3] = 1.0
+        return T
+
+    @cached_property
+    def _weighted_com(self) -> np.ndarray:
+        """(C, D, 4, 1): each link's mass times its homogeneous CoM, so that one matmul with the
+        link transforms and one sum give the mass-weighted CoM of all links."""
+        W = np.ones(self.valid.shape + (4, 1))
+        W[..., :3, :] = self.com
+        return W * self.mass[..., None, None]
+
+    @cached_property
+    def _feet_index(self) -> tuple:
+        """Index of the two foot frames in (C, D): a plain slice where the feet end neighbouring
+        chains at one depth (the NAO's legs; numpy's fancy indexing costs ten times more)."""
+        (lc, ld), (rc, rd) = self.feet
+        return (slice(lc, rc + 1), ld) if rc == lc + 1 and rd == ld else ((lc, rc), (ld, rd))
+
+    @cached_property
+    def _sole_h(self) -> np.ndarray:
+        """(2, 4, 4): the sole corners as homogeneous rows, per foot."""
+        return np.concatenate((self.sole, np.ones((2, 4, 1))), axis=2)
+
+    def transforms(self, q: np.ndarray) -> np.ndarray:
+        """(C, D, 4, 4): each joint's child frame as a homogeneous transform in the torso frame,
+        from MOTORS-ordered angles. Rotation and translation advance as one 4x4 product per depth
+        (all chains together): the numpy calls, not the arithmetic, are the cost on this path."""
         a = q[self.motor] * self.valid
         s, c = np.sin(a)[..., None, None], np.cos(a)[..., None, None]
-        Rj = _EYE + s * self.K + (1.0 - c) * self.K2
-        C, D = self.valid.shape
-        R = np.empty((C, D, 3, 3))
-        p = np.empty((C, D, 3, 1))
-        R[:, 0] = Rj[:, 0]
-        p[:, 0] = self.origin[:, 0]
-        for d in range(1, D):
-            np.matmul(R[:, d - 1], self.origin[:, d], out=p[:, d])
-            p[:, d] += p[:, d - 1]
-            np.matmul(R[:, d - 1], Rj[:, d], out=R[:, d])
-        return R, p
+        Tj = self._joint_T.copy()
+        Tj[..., :3, :3] = _EYE + s * self.K + (1.0 - c) * self.K2
+        T = np.empty_like(Tj)
+        T[:, 0] = Tj[:, 0]
+        for d in range(1, T.shape[1]):
+            np.matmul(T[:, d - 1], Tj[:, d], out=T[:, d])
+        return T
+
+    def frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(R, p): each joint's child frame, rotation (C, D, 3, 3) and origin (C, D, 3, 1), in the
+        torso frame, from MOTORS-ordered angles (views of `transforms`)."""
+        T = self.transforms(q)
+        return T[..., :3, :3], T[..., :3, 3:]
 
     def com_and_soles(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Whole-body CoM (3,) and the 8 sole corners (8, 3), in the torso frame [m]."""
@@ -158,19 +249,13 @@ class BodyModel:
 
     def com_soles_normals(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray]]:
         """Whole-body CoM (3,), the 8 sole corners (8, 3) and the two sole normals ((3,) left,
-        (3,) right), in the torso frame, from one forward pass (the normals are views: no copy on
-        the engine's path, which needs only the first two)."""
-        R, p = self.frames(q)
-        link = np.matmul(R, self.com)
-        link += p
-        com = (self.torso_mass * self.torso_com + np.dot(self._mass_row, link.reshape(-1, 3))[0]) / self.total_mass
-        (lc, ld), (rc, rd) = self.feet
-        corners = np.empty((8, 3))
-        np.matmul(self.sole[0], R[lc, ld].T, out=corners[:4])
-        corners[:4] += p[lc, ld, :, 0]
-        np.matmul(self.sole[1], R[rc, rd].T, out=corners[4:])
-        corners[4:] += p[rc, rd, :, 0]
-        return com, corners, (R[lc, ld][:, 2], R[rc, rd][:, 2])
+        (3,) right), in the torso frame, from one forward pass."""
+        T = self.transforms(q)
+        weighted = np.matmul(T, self._weighted_com).sum(axis=(0, 1))[:3, 0]
+        com = (self.torso_mass * self.torso_com + weighted) / self.total_mass
+        feet = T[self._feet_index]  # (2, 4, 4)
+        corners = np.matmul(self._sole_h, feet.transpose(0, 2, 1))[..., :3].reshape(8, 3)
+        return com, corners, (feet[0, :3, 2], feet[1, :3, 2])
 
 
 _EYE = np.eye(3)
@@ -188,10 +273,37 @@ SUPPORT_TOLERANCE_M = 0.03  # sole corners this close to the lowest one span the
 HEADING_BLEND = (0.6, 0.8)  # |torso x . up| over which the frame's x turns from the torso's to the feet's
 
 
-def _flat_unit(v: np.ndarray, u: np.ndarray) -> np.ndarray:
+Vec = tuple[float, float, float]
+
+
+def _dot(a: Vec, b: Vec) -> float:
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _flat_unit(v: Vec, u: Vec) -> Vec:
     """v projected onto the plane normal to the unit vector u, normalised."""
-    v = v - float(v @ u) * u
-    return v / math.sqrt(float(v @ v))
+    k = _dot(v, u)
+    x, y, z = v[0] - k * u[0], v[1] - k * u[1], v[2] - k * u[2]
+    n = math.sqrt(x * x + y * y + z * z)
+    return x / n, y / n, z / n
+
+
+def _heading(C: list, u: Vec, forward: Vec) -> Vec:
+    """`heading` on plain floats (the corners as a list of 8 rows): the controller's path, where
+    numpy's per-call cost on 3-vectors would be most of the work."""
+    c = abs(_dot(forward, u)) / math.sqrt(_dot(forward, forward))
+    lo, hi = HEADING_BLEND
+    w = min(1.0, max(0.0, (c - lo) / (hi - lo)))
+    torso = _flat_unit(forward, u)
+    if w == 0.0:
+        return torso
+    f = tuple(C[0][i] + C[1][i] - C[2][i] - C[3][i] + C[4][i] + C[5][i] - C[6][i] - C[7][i] for i in range(3))
+    feet = _flat_unit(f, u)
+    if w == 1.0 or _dot(torso, feet) < 0.0:
+        return feet if w >= 0.5 else torso
+    x = tuple((1.0 - w) * t + w * g for t, g in zip(torso, feet))
+    n = math.sqrt(_dot(x, x))
+    return x[0] / n, x[1] / n, x[2] / n
 
 
 def heading(corners: np.ndarray, u: np.ndarray, forward: np.ndarray) -> np.ndarray:
@@ -205,18 +317,8 @@ def heading(corners: np.ndarray, u: np.ndarray, forward: np.ndarray) -> np.ndarr
     the split, standing) it is the torso's, as the setpoints were measured. With the head below
     the hips (tilted beyond 90 deg) the two point opposite ways and cannot be blended: the nearer
     end of the blend is taken, a switch only in states where no balancer acts."""
-    c = abs(float(forward @ u)) / math.sqrt(float(forward @ forward))
-    lo, hi = HEADING_BLEND
-    w = min(1.0, max(0.0, (c - lo) / (hi - lo)))
-    torso = _flat_unit(forward, u)
-    if w == 0.0:
-        return torso
-    feet = _flat_unit(corners[0] + corners[1] - corners[2] - corners[3]
-                      + corners[4] + corners[5] - corners[6] - corners[7], u)
-    if w == 1.0 or float(torso @ feet) < 0.0:
-        return feet if w >= 0.5 else torso
-    x = (1.0 - w) * torso + w * feet
-    return x / math.sqrt(float(x @ x))
+    return np.array(_heading(np.asarray(corners, float).tolist(), tuple(np.asarray(u, float).tolist()),
+                             tuple(np.asarray(forward, float).tolist())))
 
 
 def com_foot(com: np.ndarray, corners: np.ndarray, up: np.ndarray, forward: np.ndarray,
@@ -230,18 +332,22 @@ def com_foot(com: np.ndarray, corners: np.ndarray, up: np.ndarray, forward: np.n
     each foot's two front corners, then its two rear ones (BodyModel.sole). The support
     rectangle is the bounding box of the sole corners within `tolerance` of the lowest one (both
     soles when both feet are down, one when the other is lifted), as in B-Human's 2019 engine
-    with a tighter band.
+    with a tighter band. Plain floats inside: 3-vectors and 8 corners are too small for numpy's
+    per-call cost to pay.
     """
-    u = up / math.sqrt(float(up @ up))
-    x = heading(corners, u, forward)
-    y = np.array([u[1] * x[2] - u[2] * x[1], u[2] * x[0] - u[0] * x[2], u[0] * x[1] - u[1] * x[0]])
-    B = np.array((x, y, u)).T.copy()  # C order, as np.stack gave: the same rounding in the products
-    pts = corners @ B
-    h = pts[:, 2]
-    low = pts[h <= h.min() + tolerance]
-    lo, hi = low.min(0), low.max(0)
-    c = com @ B
-    return np.array([1000.0 * (c[0] - (lo[0] + hi[0]) / 2), 1000.0 * (c[1] - (lo[1] + hi[1]) / 2)])
+    ux, uy, uz = np.asarray(up, float).tolist()
+    n = math.sqrt(ux * ux + uy * uy + uz * uz)
+    u = (ux / n, uy / n, uz / n)
+    C = np.asarray(corners, float).tolist()
+    x = _heading(C, u, tuple(np.asarray(forward, float).tolist()))
+    y = (u[1] * x[2] - u[2] * x[1], u[2] * x[0] - u[0] * x[2], u[0] * x[1] - u[1] * x[0])
+    h = [_dot(p, u) for p in C]
+    floor = min(h) + tolerance
+    px = [_dot(p, x) for p, hp in zip(C, h) if hp <= floor]
+    py = [_dot(p, y) for p, hp in zip(C, h) if hp <= floor]
+    c = tuple(np.asarray(com, float).tolist())
+    return np.array([1000.0 * (_dot(c, x) - (min(px) + max(px)) / 2),
+                     1000.0 * (_dot(c, y) - (min(py) + max(py)) / 2)])
 
 
 def measured_com_foot(model: BodyModel, q: np.ndarray, pitch: float, roll: float) -> np.ndarray:
