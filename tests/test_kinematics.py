@@ -169,3 +169,71 @@ def test_the_engine_takes_the_feet_reference_by_default():
     assert not used3 and np.allclose(tipped, measured_com_foot(body, q, np.radians(20.0), 0.0))
     _, used4 = feet_reference_com_foot(body, q, np.radians(9.0), 0.0, 48.0)
     assert used4, "within 10 deg (the fusion's tilt error): the soles stay the reference"
+
+
+def _naive_com_and_soles(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """An independent reference: each joint's 4x4 transform from the figures, multiplied joint by
+    joint down each chain (scipy-free Rodrigues), the CoM as the mass-weighted sum of link CoMs."""
+    fig = F.figures()
+    links, joints = fig["links"], fig["joints"]
+    world = {"torso": np.eye(4)}
+    pending = [j for j in fig["meta"]["joint_order"] if joints[j]["child"] in links]
+    while pending:
+        for name in list(pending):
+            j = joints[name]
+            if j["parent"] not in world:
+                continue
+            a = np.asarray(j["axis"], float)
+            a = a / np.linalg.norm(a)
+            k = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
+            t = q[INDEX[name]]
+            T = np.eye(4)
+            T[:3, :3] = np.eye(3) + math.sin(t) * k + (1 - math.cos(t)) * (k @ k)
+            T[:3, 3] = j["origin_xyz"]
+            world[j["child"]] = world[j["parent"]] @ T
+            pending.remove(name)
+    m = sum(float(links[n]["mass"]) for n in world)
+    com = sum(float(links[n]["mass"]) * (world[n] @ np.r_[np.asarray(links[n]["com"], float), 1.0])[:3]
+              for n in world) / m
+    corners = [(world[foot] @ np.r_[c, 1.0])[:3] for foot, side in (("l_ankle", 0), ("r_ankle", 1))
+               for c in BODY.sole[side]]
+    return com, np.array(corners)
+
+
+def test_the_batched_forward_pass_equals_a_joint_by_joint_reference():
+    """The controller's forward pass (chains advanced together, one 4x4 product per depth, the CoM
+    as one product with mass-weighted link CoMs) is a speed trick; it must give the plain
+    per-joint chain's CoM and sole corners for any angles, to rounding."""
+    rng = np.random.default_rng(5)
+    for _ in range(25):
+        q = rng.uniform(-2.0, 2.0, N_MOTORS)
+        com, corners = BODY.com_and_soles(q)
+        ref_com, ref_corners = _naive_com_and_soles(q)
+        assert np.allclose(com, ref_com, atol=1e-12)
+        assert np.allclose(corners, ref_corners, atol=1e-12)
+        _, _, (nl, nr) = BODY.com_soles_normals(q)
+        R, _ = BODY.frames(q)
+        (lc, ld), (rc, rd) = BODY.feet
+        assert np.allclose(nl, R[lc, ld][:, 2]) and np.allclose(nr, R[rc, rd][:, 2])
+
+
+def _numpy_com_foot(com, corners, up, forward, tolerance=0.03):
+    """com_foot as plain numpy (the formulation before it moved to floats), for comparison."""
+    u = up / np.linalg.norm(up)
+    x = heading(corners, u, forward)
+    y = np.cross(u, x)
+    B = np.stack([x, y, u], axis=1)
+    pts = corners @ B
+    low = pts[pts[:, 2] <= pts[:, 2].min() + tolerance]
+    c = com @ B
+    return 1000.0 * (c[:2] - (low.min(0)[:2] + low.max(0)[:2]) / 2)
+
+
+def test_com_foot_on_floats_equals_the_numpy_formulation():
+    rng = np.random.default_rng(6)
+    for _ in range(200):
+        q = rng.uniform(-1.5, 1.5, N_MOTORS)
+        com, corners = BODY.com_and_soles(q)
+        up = up_from_angles(rng.uniform(-3.0, 3.0), rng.uniform(-1.5, 1.5)) * rng.uniform(0.5, 2.0)
+        fwd = np.array([1.0, 0.0, 0.0])
+        assert np.allclose(com_foot(com, corners, up, fwd), _numpy_com_foot(com, corners, up, fwd), atol=1e-9)
