@@ -172,12 +172,6 @@ class BodyModel:
             np.matmul(T[:, d - 1], Tj[:, d], out=T[:, d])
         return T
 
-    def frames(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(R, p): each joint's child frame, rotation (C, D, 3, 3) and origin (C, D, 3, 1), in the
-        torso frame, from MOTORS-ordered angles (views of `transforms`)."""
-        T = self.transforms(q)
-        return T[..., :3, :3], T[..., :3, 3:]
-
     def com_and_soles(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Whole-body CoM (3,) and the 8 sole corners (8, 3), in the torso frame [m]."""
         com, corners, _ = self.com_soles_normals(q)

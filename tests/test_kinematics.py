@@ -197,7 +197,7 @@ def _naive_com_and_soles(q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
               for n in world) / m
     corners = [(world[foot] @ np.r_[c, 1.0])[:3] for foot, side in (("l_ankle", 0), ("r_ankle", 1))
                for c in BODY.sole[side]]
-    return com, np.array(corners)
+    return com, np.array(corners), (world["l_ankle"][:3, 2], world["r_ankle"][:3, 2])
 
 
 def test_the_batched_forward_pass_equals_a_joint_by_joint_reference():
@@ -207,20 +207,34 @@ def test_the_batched_forward_pass_equals_a_joint_by_joint_reference():
     rng = np.random.default_rng(5)
     for _ in range(25):
         q = rng.uniform(-2.0, 2.0, N_MOTORS)
-        com, corners = BODY.com_and_soles(q)
-        ref_com, ref_corners = _naive_com_and_soles(q)
+        com, corners, (nl, nr) = BODY.com_soles_normals(q)
+        ref_com, ref_corners, (ref_nl, ref_nr) = _naive_com_and_soles(q)
         assert np.allclose(com, ref_com, atol=1e-12)
         assert np.allclose(corners, ref_corners, atol=1e-12)
-        _, _, (nl, nr) = BODY.com_soles_normals(q)
-        R, _ = BODY.frames(q)
-        (lc, ld), (rc, rd) = BODY.feet
-        assert np.allclose(nl, R[lc, ld][:, 2]) and np.allclose(nr, R[rc, rd][:, 2])
+        assert np.allclose(nl, ref_nl, atol=1e-12) and np.allclose(nr, ref_nr, atol=1e-12)
+
+
+def _numpy_heading(corners, u, forward):
+    """heading as plain numpy (the formulation before it moved to floats)."""
+    def flat(v):
+        v = v - (v @ u) * u
+        return v / np.linalg.norm(v)
+    lo, hi = HEADING_BLEND
+    w = min(1.0, max(0.0, (abs(forward @ u) / np.linalg.norm(forward) - lo) / (hi - lo)))
+    torso = flat(forward)
+    if w == 0.0:
+        return torso
+    feet = flat(corners[[0, 1, 4, 5]].sum(0) - corners[[2, 3, 6, 7]].sum(0))
+    if w == 1.0 or torso @ feet < 0.0:
+        return feet if w >= 0.5 else torso
+    x = (1.0 - w) * torso + w * feet
+    return x / np.linalg.norm(x)
 
 
 def _numpy_com_foot(com, corners, up, forward, tolerance=0.03):
     """com_foot as plain numpy (the formulation before it moved to floats), for comparison."""
     u = up / np.linalg.norm(up)
-    x = heading(corners, u, forward)
+    x = _numpy_heading(corners, u, forward)
     y = np.cross(u, x)
     B = np.stack([x, y, u], axis=1)
     pts = corners @ B
