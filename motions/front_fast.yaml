@@ -123,8 +123,12 @@ keyframes:
     abort:
       pitch: [-10.0, 160.0]
       roll: [-90.0, 90.0]
+    # until 65 deg (was 70, 2026-12-22): a robot still at 67-69 deg and rising at 20-40 deg/s when
+    # the wait ended stalled at 54 deg in PushingWithArmsFromGround_5's pose and fell forward in
+    # ReduceVel_7; five degrees more in the squat carry it through (dr 7600-7799, unseen: 187 ->
+    # 192 first attempts, none lost; 64-67 deg gave the same; docs/methods.md)
     wait:
-      until: {var: torso_pitch, max: 70.0}
+      until: {var: torso_pitch, max: 65.0}
       max: 0.5
       cancel: 8
 # ArmsPushBack (2026-12-20, not B-Human's): a robot that hangs on all fours, torso still pitched
@@ -367,4 +371,4 @@ keyframes:
       joints: {LAnkleRoll: 1.0, RAnkleRoll: 1.0}
 description: 'FrontFast (thesis 3.2): arms forward first, push up on the arms, rise, sit-to-stand. With a backup for high turf resistance: when
   the torso is still >= 75 deg after the push wait (the feet did not slide under the body), or still >= 66 deg and rising slower than
-  42 deg/s, PullFeetUnder bends the knees fully and keeps the arms down, until the torso is <= 70 deg.'
+  42 deg/s, PullFeetUnder bends the knees fully and keeps the arms down, until the torso is <= 65 deg.'

@@ -78,6 +78,11 @@ class _Robot:
     answered: threading.Event = field(default_factory=threading.Event)
     seq: int = 0
     latencies_ms: list = field(default_factory=list)
+    # the latency split at the controller's send time (its attachment; one clock on one host):
+    # frame send -> request send (hop out and the controller's work) and request send -> receipt
+    out_ms: list = field(default_factory=list)
+    back_ms: list = field(default_factory=list)
+    late_answers: list = field(default_factory=list)  # (frame, total, out, back) [ms] of the first 50 answers after their tick
     frames: int = 0
     late_frames: int = 0
     late_at: list = field(default_factory=list)  # (frame, late|missed, loop time, monotonic time) of the first 500
@@ -138,11 +143,20 @@ class SimulatorService:
             if req.frame < 0 and (self.mode == "lockstep" or (r.request is not None and r.request.frame == r.frame_no)):
                 return  # a controller's safe hold never replaces an answer to the current frame
             r.request = req
+            t = r.pub_ns.get(req.frame)
+            att = wire.read_attachment(sample.attachment)
+            sent = att[1] if att is not None and t is not None and t <= att[1] <= now else None
             if req.frame == r.frame_no:
-                t = r.pub_ns.get(req.frame)
                 if t is not None and not r.answered.is_set():
                     r.latencies_ms.append((now - t) / 1e6)
+                    if sent is not None:
+                        r.out_ms.append((sent - t) / 1e6)
+                        r.back_ms.append((now - sent) / 1e6)
                 r.answered.set()
+            elif t is not None and req.frame >= 0 and len(r.late_answers) < 50:  # an answer after its tick
+                r.late_answers.append((req.frame, round((now - t) / 1e6, 2),
+                                       None if sent is None else round((sent - t) / 1e6, 2),
+                                       None if sent is None else round((now - sent) / 1e6, 2)))
         return cb
 
     def _on_cmd(self, r: _Robot):
@@ -331,7 +345,10 @@ class SimulatorService:
             all_lat += lat
             out["robots"][r.name] = {"frames": r.frames, "late_frames": r.late_frames,
                                      "missed_requests": r.missed_requests, "pushes": r.pushes,
-                                     "resets": r.resets, "latency_ms": _pct(lat), "first_late": r.late_at}
+                                     "resets": r.resets, "latency_ms": _pct(lat), "first_late": r.late_at,
+                                     "latency_split_ms": {"frame_to_request_send": _pct(r.out_ms),
+                                                          "request_send_to_receipt": _pct(r.back_ms)},
+                                     "late_answers": r.late_answers}
         frames = sum(r.frames for r in self.robots.values())
         late = sum(r.late_frames for r in self.robots.values())
         missed = sum(r.missed_requests for r in self.robots.values())

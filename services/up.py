@@ -182,7 +182,8 @@ def summarize(system: System, seconds: float) -> dict:
                  "frames": sim.get("frames"), "mode": sim.get("mode"),
                  "per_robot": {k: {"latency_ms": v["latency_ms"], "late_frames": v["late_frames"],
                                    "missed_requests": v["missed_requests"], "pushes": v["pushes"],
-                                   "first_late": v.get("first_late")}
+                                   "first_late": v.get("first_late"), "latency_split_ms": v.get("latency_split_ms"),
+                                   "late_answers": v.get("late_answers")}
                                for k, v in sim.get("robots", {}).items()}},
         "controllers": {s.name: load(f"{s.name}_stats.json") for s in system.services if s.name.startswith("ctl-")},
         "dropped_messages": {"sim": (sim.get("drops") or {}).get("dropped"), "supervisor": sup.get("dropped")},
