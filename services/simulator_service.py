@@ -144,16 +144,16 @@ class SimulatorService:
                 return  # a controller's safe hold never replaces an answer to the current frame
             r.request = req
             t = r.pub_ns.get(req.frame)
-            att = wire.read_attachment(sample.attachment)
-            sent = att[1] if att is not None and t is not None and t <= att[1] <= now else None
             if req.frame == r.frame_no:
                 if t is not None and not r.answered.is_set():
                     r.latencies_ms.append((now - t) / 1e6)
+                    sent = _send_time(sample, t, now)
                     if sent is not None:
                         r.out_ms.append((sent - t) / 1e6)
                         r.back_ms.append((now - sent) / 1e6)
                 r.answered.set()
             elif t is not None and req.frame >= 0 and len(r.late_answers) < 50:  # an answer after its tick
+                sent = _send_time(sample, t, now)
                 r.late_answers.append((req.frame, round((now - t) / 1e6, 2),
                                        None if sent is None else round((sent - t) / 1e6, 2),
                                        None if sent is None else round((now - sent) / 1e6, 2)))
@@ -358,6 +358,13 @@ class SimulatorService:
         out["late_share"] = round((late + missed) / frames, 6) if frames else None  # a frame late either way
         out["latency_ms"] = _pct(all_lat)
         return out
+
+
+def _send_time(sample, t_frame: int, t_now: int) -> int | None:
+    """The request's send time [ns] from its attachment, if it lies between the frame's send and
+    the receipt (one monotonic clock on one host); decoded only for answers that are timed."""
+    att = wire.read_attachment(sample.attachment)
+    return att[1] if att is not None and t_frame <= att[1] <= t_now else None
 
 
 def _pct(xs) -> dict:
