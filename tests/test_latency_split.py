@@ -1,0 +1,74 @@
+"""The simulator's sensor-to-request latency and its split at the controller's send time
+(services/simulator_service.py), driven with synthetic samples: no bus, no physics."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from getup_core.messages import N_MOTORS, JointRequest
+from services.bus import wire
+from services.motion_loader import limits
+from services.sim.factory import TrialSpec
+from services.simulator_service import SimulatorService
+
+MS = 1_000_000  # ns
+
+
+class Bytes(bytes):
+    def to_bytes(self) -> bytes:  # as Zenoh's ZBytes
+        return bytes(self)
+
+
+@dataclass
+class Sample:
+    payload: Bytes
+    attachment: bytes | None
+
+
+def service():
+    svc = SimulatorService(None, {"r1": TrialSpec("front", 1, "none")})
+    svc._limits = limits()
+    return svc, svc.robots["r1"]
+
+
+def answer(frame: int, sent_ns: int | None) -> Sample:
+    req = JointRequest(np.zeros(N_MOTORS), np.ones(N_MOTORS), frame=frame)
+    return Sample(Bytes(wire.encode("joint_request", req)), None if sent_ns is None else wire.attachment(5, sent_ns))
+
+
+def test_split_adds_up_and_only_the_first_answer_is_timed(monkeypatch):
+    svc, r = service()
+    t0 = 10_000 * MS
+    r.frame_no, r.pub_ns[7] = 7, t0
+    cb = svc._on_request(r)
+    clock = iter([t0 + 3 * MS, t0 + 5 * MS])
+    monkeypatch.setattr("services.simulator_service.time.monotonic_ns", lambda: next(clock))
+    cb(answer(7, t0 + 2 * MS))  # sent 2 ms after the frame, received 1 ms later
+    cb(answer(7, t0 + 4 * MS))  # a second answer to the same frame is not timed again
+    assert r.latencies_ms == [3.0] and r.out_ms == [2.0] and r.back_ms == [1.0]
+    s = svc.stats()["robots"]["r1"]["latency_split_ms"]
+    assert s["frame_to_request_send"]["p50"] == 2.0 and s["request_send_to_receipt"]["max"] == 1.0
+
+
+def test_a_send_time_outside_the_loop_or_missing_is_not_split(monkeypatch):
+    """A controller on another clock (or none): the total is timed, the split is not invented."""
+    svc, r = service()
+    t0 = 10_000 * MS
+    cb = svc._on_request(r)
+    monkeypatch.setattr("services.simulator_service.time.monotonic_ns", lambda: t0 + 3 * MS)
+    for frame, sent in ((1, t0 - MS), (2, t0 + 4 * MS), (3, None)):
+        r.frame_no, r.pub_ns[frame] = frame, t0
+        r.answered.clear()
+        cb(answer(frame, sent))
+    assert r.latencies_ms == [3.0, 3.0, 3.0] and r.out_ms == [] and r.back_ms == []
+
+
+def test_late_answers_are_listed_with_their_split(monkeypatch):
+    svc, r = service()
+    t0 = 10_000 * MS
+    r.pub_ns[4], r.frame_no = t0, 5  # frame 5 is out already: the answer to 4 comes after its tick
+    monkeypatch.setattr("services.simulator_service.time.monotonic_ns", lambda: t0 + 12 * MS)
+    svc._on_request(r)(answer(4, t0 + 9 * MS))
+    assert r.late_answers == [(4, 12.0, 9.0, 3.0)] and r.latencies_ms == []
+    assert r.request.frame == 4  # still the newest request: it runs if nothing better arrives
