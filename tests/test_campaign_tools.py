@@ -147,3 +147,36 @@ def test_the_com_foot_oracle_feeds_the_truth_and_undoes_its_patch():
         undo()
         robot.close()
     assert (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot) == before
+
+
+def test_failure_conditions_bins_each_seed_once_and_names_a_bad_file(tmp_path, capsys):
+    """tools/failure_conditions.py: a seed held by two campaigns counts once (the later one), the
+    slope along the heading is slope * cos(direction), and a file that is no campaign is named in
+    a one-line error with exit code 2."""
+    import importlib.util
+    import json
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "tools" / "failure_conditions.py"
+    spec = importlib.util.spec_from_file_location("failure_conditions", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+
+    def trial(seed, outcome, cls, mu, slope, direction, ankle=None):
+        weak = {} if ankle is None else {"RAnklePitch": ankle}
+        return {"seed": seed, "attempt_outcomes": [{"outcome": outcome}], "failure_class": cls,
+                "condition": {"friction": mu, "slope_deg": slope, "slope_dir_deg": direction, "weak_joints": weak}}
+
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    a.write_text(json.dumps({"results": [trial(1, "stood", None, 0.5, 1.0, 0.0), trial(2, "aborted", "tipped_back", 1.0, 2.0, 180.0, 0.8)]}))
+    b.write_text(json.dumps({"results": [trial(1, "aborted", "arm_not_forward", 0.5, 1.0, 0.0)]}))
+    rows = {r[0]: r for r in mod.load([str(a), str(b)])}
+    assert rows[1][1] == "arm_not_forward" and rows[2][1] == "tipped_back"
+    assert abs(rows[2][2]["slope along the heading [deg]"] + 2.0) < 1e-9 and rows[2][2]["weaker ankle pitch strength"] == 0.8
+    lines = mod.table(list(rows.values()), "friction", (0.0, 0.7, 9.0), ["tipped_back", "arm_not_forward"])
+    assert lines[1:] == ["  0 .. 0.7: 1, 1 (100.0%), 0, 1", "  0.7 .. 9: 1, 1 (100.0%), 1, 0"]
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}")
+    assert mod.main([str(a), str(bad)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(bad) in err[0]
