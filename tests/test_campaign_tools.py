@@ -6,6 +6,17 @@ from services.runner import Trace, keyframe_ends
 from services.setpoints import first_attempt_ends
 
 
+def _tool(name: str):
+    """A script of tools/ as a module (tools/ is no package: the scripts run from a checkout)."""
+    import importlib.util
+    from pathlib import Path
+
+    spec = importlib.util.spec_from_file_location(name, Path(__file__).resolve().parents[1] / "tools" / f"{name}.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
 def _trace():
     tr = Trace()
     rows = [("falling", None, None, 1, None), ("getting_up", "front_fast", "a", 1, None),
@@ -104,15 +115,9 @@ def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
     """tools/keyframe_paths.py names a path by the keyframes inside optional blocks, per motion:
     front_fast's PullFeetUnder, both ReduceVel_7 branches and the Reswing backup count, its
     top-level keyframes do not (even where another motion has the same name inside a block)."""
-    import importlib.util
-    from pathlib import Path
-
     from services import motion_loader
 
-    path = Path(__file__).resolve().parents[1] / "tools" / "keyframe_paths.py"
-    spec = importlib.util.spec_from_file_location("keyframe_paths", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _tool("keyframe_paths")
     optional = mod.optional_keyframes(motion_loader.load_dir())
     fast = {n for m, n in optional if m == "front_fast"}
     assert fast == {"PullFeetUnder", "ArmsPushBack", "ReduceVel_6", "ReduceVel_7", "Reswing_2", "Reswing_3", "Reswing_4"}
@@ -123,18 +128,12 @@ def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
 def test_the_com_foot_oracle_feeds_the_truth_and_undoes_its_patch():
     """tools/com_foot_oracle.py: while patched the engine's CoM_foot is the simulator's truth of
     the frame it was given; afterwards the engine and the robot are as they were."""
-    import importlib.util
-    from pathlib import Path
-
     from getup_core.engine import GetUpEngine
     from services.engine_setup import load_engine
     from services.robot import SimRobot
     from services.sim.factory import TrialSpec
 
-    path = Path(__file__).resolve().parents[1] / "tools" / "com_foot_oracle.py"
-    spec = importlib.util.spec_from_file_location("com_foot_oracle", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _tool("com_foot_oracle")
     before = (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot)
     undo = mod.with_true_com_foot()
     robot, engine = SimRobot(), load_engine()
@@ -153,14 +152,9 @@ def test_failure_conditions_bins_each_seed_once_and_names_a_bad_file(tmp_path, c
     """tools/failure_conditions.py: a seed held by two campaigns counts once (the later one), the
     slope along the heading is slope * cos(direction), and a file that is no campaign is named in
     a one-line error with exit code 2."""
-    import importlib.util
     import json
-    from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "tools" / "failure_conditions.py"
-    spec = importlib.util.spec_from_file_location("failure_conditions", path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = _tool("failure_conditions")
 
     def trial(seed, outcome, cls, mu, slope, direction, ankle=None):
         weak = {} if ankle is None else {"RAnklePitch": ankle}

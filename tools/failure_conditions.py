@@ -4,8 +4,8 @@ field each seed drew (friction, the slope along the robot's heading, the weakest
     nao-getup evaluate --scenario front --randomize dr --seed 13000 --trials 400 --json c.json
     .venv/bin/python tools/failure_conditions.py c.json [more.json ...] [--classes tipped_back,arm_not_forward]
 
-Reads only the campaign JSONs (each trial's `condition` and first attempt's outcome, judged from
-ground truth); it runs nothing. A seed counts once even if two campaigns hold it. The slope along
+Reads only the campaign JSONs (each trial's `condition` and its first attempt's failure class,
+judged from ground truth); it runs nothing. A seed counts once even if two campaigns hold it. The slope along
 the heading is slope * cos(direction): positive with the head downhill (profiles.py), so a prone
 robot with it negative rises facing uphill, its back to the downhill side.
 """
@@ -39,11 +39,10 @@ def load(paths: list[str]) -> list[tuple[int, str | None, dict]]:
     for p in paths:
         try:
             d = json.loads(Path(p).read_text(encoding="utf-8"))
-            for r in d["results"]:
-                stood = r["attempt_outcomes"][0]["outcome"] == "stood"
-                rows[int(r["seed"])] = (int(r["seed"]), None if stood else (r.get("failure_class") or "other"), features(r["condition"]))
+            for r in d["results"]:  # a trial's failure_class is its first attempt's (None: it stood)
+                rows[int(r["seed"])] = (int(r["seed"]), r["failure_class"], features(r["condition"]))
         except (OSError, ValueError, KeyError, TypeError, IndexError) as e:
-            raise ValueError(f"{p}: not a campaign JSON with results[].condition and attempt_outcomes ({e})") from e
+            raise ValueError(f"{p}: not a campaign JSON with results[].condition and failure_class ({e})") from e
     return list(rows.values())
 
 
