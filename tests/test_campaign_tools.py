@@ -148,6 +148,39 @@ def test_the_com_foot_oracle_feeds_the_truth_and_undoes_its_patch():
     assert (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot) == before
 
 
+def test_the_angles_oracle_swaps_the_torso_angles_and_undoes_its_patch():
+    """tools/com_foot_oracle.py --oracle angles / angles_decisions: the frames carry the simulator's
+    true torso angles; with decisions_only the balancer's CoM_foot is still computed from the
+    fused ones (which differ from the truth: the test could tell them apart)."""
+    import math
+
+    from getup_core.engine import GetUpEngine
+    from services.engine_setup import load_engine
+    from services.robot import SimRobot
+    from services.sim.factory import TrialSpec
+
+    mod = _tool("com_foot_oracle")
+    before = (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot)
+    for decisions_only in (False, True):
+        undo = mod.with_true_angles(decisions_only)
+        robot, engine = SimRobot(), load_engine()
+        try:
+            frame = robot.reset(TrialSpec(scenario="front", seed=3, profile="lab"))
+            for _ in range(5):
+                frame = robot.step(engine.step(frame)[0])
+            assert (frame.torso_pitch, frame.torso_roll) == tuple(float(a) for a in robot.sim.true_angles())
+            fp, fr = mod.FUSED["angles"]
+            assert abs(fp - frame.torso_pitch) + abs(fr - frame.torso_roll) > math.radians(0.01)
+            fused_frame = type(frame)(**{**frame.__dict__, "torso_pitch": fp, "torso_roll": fr})
+            assert not np.array_equal(before[2](engine, frame), before[2](engine, fused_frame))
+            want = before[2](engine, fused_frame if decisions_only else frame)
+            assert np.array_equal(engine.estimate_com_foot(frame), want)
+        finally:
+            undo()
+            robot.close()
+        assert (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot) == before
+
+
 def test_failure_conditions_bins_each_seed_once_and_names_a_bad_file(tmp_path, capsys):
     """tools/failure_conditions.py: a seed held by two campaigns counts once (the later one), the
     slope along the heading is slope * cos(direction), and a file that is no campaign is named in
