@@ -126,14 +126,14 @@ def test_keyframe_paths_reads_the_optional_keyframes_from_the_motions():
 
 
 def test_the_com_foot_oracle_feeds_the_truth_and_undoes_its_patch():
-    """tools/com_foot_oracle.py: while patched the engine's CoM_foot is the simulator's truth of
+    """tools/truth_oracle.py: while patched the engine's CoM_foot is the simulator's truth of
     the frame it was given; afterwards the engine and the robot are as they were."""
     from getup_core.engine import GetUpEngine
     from services.engine_setup import load_engine
     from services.robot import SimRobot
     from services.sim.factory import TrialSpec
 
-    mod = _tool("com_foot_oracle")
+    mod = _tool("truth_oracle")
     before = (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot)
     undo = mod.with_true_com_foot()
     robot, engine = SimRobot(), load_engine()
@@ -149,7 +149,7 @@ def test_the_com_foot_oracle_feeds_the_truth_and_undoes_its_patch():
 
 
 def test_the_angles_oracle_swaps_the_torso_angles_and_undoes_its_patch():
-    """tools/com_foot_oracle.py --oracle angles / angles_decisions: the frames carry the simulator's
+    """tools/truth_oracle.py --oracle angles / angles_decisions: the frames carry the simulator's
     true torso angles; with decisions_only the balancer's CoM_foot is still computed from the
     fused ones (which differ from the truth: the test could tell them apart)."""
     import math
@@ -159,7 +159,7 @@ def test_the_angles_oracle_swaps_the_torso_angles_and_undoes_its_patch():
     from services.robot import SimRobot
     from services.sim.factory import TrialSpec
 
-    mod = _tool("com_foot_oracle")
+    mod = _tool("truth_oracle")
     before = (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot)
     for decisions_only in (False, True):
         undo = mod.with_true_angles(decisions_only)

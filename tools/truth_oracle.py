@@ -1,7 +1,7 @@
 """Would a seed stand if the engine knew the truth? A diagnosis, not a method.
 
-    .venv/bin/python tools/com_foot_oracle.py --scenario front --randomize dr 7132 7088 7037 7120
-    .venv/bin/python tools/com_foot_oracle.py --oracle angles --randomize dr --seed 7000 --trials 200
+    .venv/bin/python tools/truth_oracle.py --scenario front --randomize dr 7132 7088 7037 7120
+    .venv/bin/python tools/truth_oracle.py --oracle angles --randomize dr --seed 7000 --trials 200
 
 Replays each seed's trial twice, as `nao-getup run` does: once as the engine runs it, once with
 one of the engine's estimates replaced by the simulator's ground truth of the same frame:
@@ -110,9 +110,10 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     seeds = list(a.seeds)
     if a.trials is not None:
-        seeds += list(range(a.seed if a.seed is not None else 1000, (a.seed or 1000) + a.trials))
+        first = 1000 if a.seed is None else a.seed
+        seeds += list(range(first, first + a.trials))
     if not seeds:
-        print("com_foot_oracle: give seeds, or --seed and --trials", file=sys.stderr)
+        print("truth_oracle: give seeds, or --seed and --trials", file=sys.stderr)
         return 2
     options = EngineOptions(motions_dir=a.motions)
     jobs = [(TrialSpec(scenario=a.scenario, seed=s, profile=a.randomize), a.oracle, options) for s in seeds]
