@@ -115,14 +115,22 @@ def main(argv=None) -> int:
     if not seeds:
         print("truth_oracle: give seeds, or --seed and --trials", file=sys.stderr)
         return 2
+    if a.motions is not None and not Path(a.motions).is_dir():
+        print(f"truth_oracle: --motions {a.motions}: no such directory", file=sys.stderr)
+        return 2
     options = EngineOptions(motions_dir=a.motions)
     jobs = [(TrialSpec(scenario=a.scenario, seed=s, profile=a.randomize), a.oracle, options) for s in seeds]
     stood = [0, 0]
     with mp.get_context("spawn").Pool(max(1, min(a.workers, len(jobs)))) as pool:
-        for seed, engine_run, oracle_run in pool.imap(compare, jobs):
-            stood[0] += bool(engine_run["first_attempt_success"])
-            stood[1] += bool(oracle_run["first_attempt_success"])
-            print(f"seed {seed}: estimate: {_outcomes(engine_run)} | true {a.oracle}: {_outcomes(oracle_run)}", flush=True)
+        try:
+            for seed, engine_run, oracle_run in pool.imap(compare, jobs):
+                stood[0] += bool(engine_run["first_attempt_success"])
+                stood[1] += bool(oracle_run["first_attempt_success"])
+                print(f"seed {seed}: estimate: {_outcomes(engine_run)} | true {a.oracle}: {_outcomes(oracle_run)}",
+                      flush=True)
+        except (KeyError, ValueError) as e:  # an unknown scenario or profile, a bad motion file
+            print(f"truth_oracle: {e}", file=sys.stderr)
+            return 2
     print(f"first attempts stood: {stood[0]} of {len(jobs)} as the engine runs, {stood[1]} of {len(jobs)} "
           f"with the true {a.oracle}")
     return 0
