@@ -152,6 +152,7 @@ def test_the_angles_oracle_swaps_the_torso_angles_and_undoes_its_patch():
     """tools/truth_oracle.py --oracle angles / angles_decisions: the frames carry the simulator's
     true torso angles; with decisions_only the balancer's CoM_foot is still computed from the
     fused ones (which differ from the truth: the test could tell them apart)."""
+    import dataclasses
     import math
 
     from getup_core.engine import GetUpEngine
@@ -171,7 +172,7 @@ def test_the_angles_oracle_swaps_the_torso_angles_and_undoes_its_patch():
             assert (frame.torso_pitch, frame.torso_roll) == tuple(float(a) for a in robot.sim.true_angles())
             fp, fr = mod.FUSED["angles"]
             assert abs(fp - frame.torso_pitch) + abs(fr - frame.torso_roll) > math.radians(0.01)
-            fused_frame = type(frame)(**{**frame.__dict__, "torso_pitch": fp, "torso_roll": fr})
+            fused_frame = dataclasses.replace(frame, torso_pitch=fp, torso_roll=fr)
             assert not np.array_equal(before[2](engine, frame), before[2](engine, fused_frame))
             want = before[2](engine, fused_frame if decisions_only else frame)
             assert np.array_equal(engine.estimate_com_foot(frame), want)
@@ -189,14 +190,14 @@ def test_failure_conditions_bins_each_seed_once_and_names_a_bad_file(tmp_path, c
 
     mod = _tool("failure_conditions")
 
-    def trial(seed, outcome, cls, mu, slope, direction, ankle=None):
+    def trial(seed, cls, mu, slope, direction, ankle=None):
         weak = {} if ankle is None else {"RAnklePitch": ankle}
-        return {"seed": seed, "attempt_outcomes": [{"outcome": outcome}], "failure_class": cls,
+        return {"seed": seed, "failure_class": cls,
                 "condition": {"friction": mu, "slope_deg": slope, "slope_dir_deg": direction, "weak_joints": weak}}
 
     a, b = tmp_path / "a.json", tmp_path / "b.json"
-    a.write_text(json.dumps({"results": [trial(1, "stood", None, 0.5, 1.0, 0.0), trial(2, "aborted", "tipped_back", 1.0, 2.0, 180.0, 0.8)]}))
-    b.write_text(json.dumps({"results": [trial(1, "aborted", "arm_not_forward", 0.5, 1.0, 0.0)]}))
+    a.write_text(json.dumps({"results": [trial(1, None, 0.5, 1.0, 0.0), trial(2, "tipped_back", 1.0, 2.0, 180.0, 0.8)]}))
+    b.write_text(json.dumps({"results": [trial(1, "arm_not_forward", 0.5, 1.0, 0.0)]}))
     rows = {r[0]: r for r in mod.load([str(a), str(b)])}
     assert rows[1][1] == "arm_not_forward" and rows[2][1] == "tipped_back"
     assert abs(rows[2][2]["slope along the heading [deg]"] + 2.0) < 1e-9 and rows[2][2]["weaker ankle pitch strength"] == 0.8

@@ -43,19 +43,26 @@ def _outcomes(r: dict) -> str:
     return out + (f" (aborts: {aborts})" if aborts else "")
 
 
+def _patch(on_frame, estimate=None):
+    """Route every frame SimRobot returns through on_frame(robot, frame) (and, if given, replace
+    GetUpEngine.estimate_com_foot); returns the function that undoes both."""
+    step, reset, original = SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot
+    SimRobot.step = lambda self, req: on_frame(self, step(self, req))
+    SimRobot.reset = lambda self, spec: on_frame(self, reset(self, spec))
+    if estimate is not None:
+        GetUpEngine.estimate_com_foot = estimate
+    return lambda: (setattr(SimRobot, "step", step), setattr(SimRobot, "reset", reset),
+                    setattr(GetUpEngine, "estimate_com_foot", original))
+
+
 def with_true_com_foot():
     """Patch SimRobot and GetUpEngine so that the engine reads the truth of the frame it is given."""
     last: dict = {}
-    step, reset, estimate = SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot
 
-    def keep(self, frame):
-        last["cf"] = np.asarray(self.sim.true_com_foot(), float)
+    def keep(robot, frame):
+        last["cf"] = np.asarray(robot.sim.true_com_foot(), float)
         return frame
-    SimRobot.step = lambda self, req: keep(self, step(self, req))
-    SimRobot.reset = lambda self, spec: keep(self, reset(self, spec))
-    GetUpEngine.estimate_com_foot = lambda self, frame: last["cf"].copy()
-    return lambda: (setattr(SimRobot, "step", step), setattr(SimRobot, "reset", reset),
-                    setattr(GetUpEngine, "estimate_com_foot", estimate))
+    return _patch(keep, lambda self, frame: last["cf"].copy())
 
 
 FUSED: dict = {}  # the last frame's fused (pitch, roll) under with_true_angles, as "angles"
@@ -65,20 +72,17 @@ def with_true_angles(decisions_only: bool = False):
     """Patch SimRobot so that every frame carries the simulator's true torso pitch and roll in
     place of the fused ones; with decisions_only, GetUpEngine's CoM_foot estimate is handed the
     fused angles back (the frame it sees is otherwise the true-angle one)."""
-    fused = FUSED
-    step, reset, estimate = SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot
+    estimate = GetUpEngine.estimate_com_foot
 
-    def swap(self, frame):
-        fused["angles"] = (frame.torso_pitch, frame.torso_roll)
-        p, r = self.sim.true_angles()
+    def swap(robot, frame):
+        FUSED["angles"] = (frame.torso_pitch, frame.torso_roll)
+        p, r = robot.sim.true_angles()
         return dataclasses.replace(frame, torso_pitch=float(p), torso_roll=float(r))
-    SimRobot.step = lambda self, req: swap(self, step(self, req))
-    SimRobot.reset = lambda self, spec: swap(self, reset(self, spec))
-    if decisions_only:
-        GetUpEngine.estimate_com_foot = lambda self, frame: estimate(self, dataclasses.replace(
-            frame, torso_pitch=fused["angles"][0], torso_roll=fused["angles"][1]))
-    return lambda: (setattr(SimRobot, "step", step), setattr(SimRobot, "reset", reset),
-                    setattr(GetUpEngine, "estimate_com_foot", estimate))
+
+    def fused_estimate(self, frame):
+        p, r = FUSED["angles"]
+        return estimate(self, dataclasses.replace(frame, torso_pitch=p, torso_roll=r))
+    return _patch(swap, fused_estimate if decisions_only else None)
 
 
 PATCHES = {"com_foot": with_true_com_foot, "angles": with_true_angles,
