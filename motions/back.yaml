@@ -1,6 +1,11 @@
 name: back
 source: B-Human coderelease2019 getUpEngine.cfg mofs.recoverFast + mofs.back
 next: from_split
+# Every other attempt runs mirrored, and from_split with it: the split then pulls the left leg in
+# instead of the right. A knee the firmware has softened (over 70 C) can stall there with its foot
+# loaded and tip the robot back on every attempt of one side (docs/methods.md, "The back's
+# mirrored retry"); the retry pulls the other knee.
+mirror: alternate
 stiffness: {head: 0.2, left_arm: 0.6, right_arm: 0.6, left_leg: 0.9, right_leg: 0.9}
 abort:
   pitch: &id001 [-180.0, 10.0]
