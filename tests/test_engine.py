@@ -133,6 +133,25 @@ def test_abort_goes_soft_with_the_head_away_and_retries():
     assert st.state == "getting_up" and st.attempt == 2
 
 
+def test_the_back_retry_runs_mirrored_so_the_split_pulls_the_other_knee():
+    """back (and from_split after it) alternates sides: a knee too hot to pull its leg into the split
+    is not asked again on the next attempt (motions/back.yaml)."""
+    e = engine()
+    _settle_lying(e, pitch=-90)
+    n, motions = 30, []
+    for attempt in range(1, 4):
+        n += 1
+        req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
+        motions.append(st.motion)
+        n += 1
+        req, st = e.step(frame(pitch_deg=60, feet=0, n=n))  # a violent forward tip aborts
+        assert st.state == "aborting", attempt
+        for _ in range(200):
+            n += 1
+            req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
+    assert motions == ["back", "back (mirrored)", "back"]
+
+
 def test_help_state_after_the_last_attempt_is_soft():
     e = engine()
     _settle_lying(e, pitch=-90)
