@@ -133,6 +133,18 @@ def test_abort_goes_soft_with_the_head_away_and_retries():
     assert st.state == "getting_up" and st.attempt == 2
 
 
+def _abort_then_lie(e, n: int, lie_frames: int):
+    """A violent forward tip (back's bounds forbid it while lying) aborts the running attempt; then
+    the robot lies on its back for lie_frames frames. Returns (n, req, status) after the last."""
+    n += 1
+    req, st = e.step(frame(pitch_deg=60, feet=0, n=n))
+    assert st.state == "aborting"
+    for _ in range(lie_frames):
+        n += 1
+        req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
+    return n, req, st
+
+
 def test_the_back_retry_runs_mirrored_so_the_split_pulls_the_other_knee():
     """back (and from_split after it) alternates sides: a knee too hot to pull its leg into the split
     is not asked again on the next attempt (motions/back.yaml)."""
@@ -143,12 +155,7 @@ def test_the_back_retry_runs_mirrored_so_the_split_pulls_the_other_knee():
         n += 1
         req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
         motions.append(st.motion)
-        n += 1
-        req, st = e.step(frame(pitch_deg=60, feet=0, n=n))  # a violent forward tip aborts
-        assert st.state == "aborting", attempt
-        for _ in range(200):
-            n += 1
-            req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
+        n, req, st = _abort_then_lie(e, n, 200)
     assert motions == ["back", "back (mirrored)", "back"]
 
 
@@ -157,12 +164,7 @@ def test_help_state_after_the_last_attempt_is_soft():
     _settle_lying(e, pitch=-90)
     n = 30
     for attempt in range(1, 5):
-        n += 1
-        req, st = e.step(frame(pitch_deg=60, feet=0, n=n))
-        assert st.state == "aborting", attempt
-        for _ in range(201):
-            n += 1
-            req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
+        n, req, st = _abort_then_lie(e, n, 201)
     assert st.state == "help"
     assert np.all(req.stiffness <= 0.1 + 1e-9)
 
