@@ -303,6 +303,7 @@ class GetUpEngine:
         self.state_t = 0.0
         self.rest = falls.RestDetector(math.radians(self.cfg.rest_rate_deg_s), self.cfg.rest_frames)
         self.failed: list[str] = []
+        self.spare: dict[str, bool] = {}  # motion -> its side flipped to spare a hot joint (see _decide)
         self.last_frame_no: int | None = None
         self.unloaded_t = 0.0
         self.log_motions: list[tuple[float, str]] = []  # (time, motion) as started
@@ -345,7 +346,7 @@ class GetUpEngine:
 
     def _start_motion(self, name: str, mirror: bool, start: np.ndarray, bounds: Bounds | None = None) -> None:
         m = self.motions[name]
-        if m.mirror == "alternate" and self.status.attempt % 2 == 0:
+        if self.spare.get(name, False) != self._alternates(m, self.status.attempt):
             mirror = not mirror
         if mirror:
             m = mirrored(m)
@@ -354,11 +355,29 @@ class GetUpEngine:
         self.status.motion = name + (" (mirrored)" if mirror else "")
         self.log_motions.append((self.time, self.status.motion))
 
+    @staticmethod
+    def _alternates(m: Motion, attempt: int) -> bool:
+        """`mirror: alternate`: every even attempt runs mirrored (by the engine's attempt count)."""
+        return m.mirror == "alternate" and attempt % 2 == 0
+
+    def _choose_side(self, name: str, frame: SensorFrame) -> None:
+        """On a motion's first run since the first attempt, a side that spares a hot joint
+        (selection.spare_side); later runs alternate from that side, so a retry still changes sides."""
+        if self.status.attempt <= 1:
+            self.spare = {}
+        m = self.motions.get(name)
+        if m is None or name in self.spare:
+            return
+        prefer = selection.spare_side(frame, m.spare_when_hot)
+        alt = self._alternates(m, self.status.attempt)
+        self.spare[name] = False if prefer is None else prefer != alt
+
     def _decide(self, frame: SensorFrame) -> None:
         choice = selection.choose(frame, self.status.attempt, self.failed, set(self.motions), self.geometry)
         if self.first_motion is not None:
             choice = selection.Choice("forced", self.first_motion, False)
             self.first_motion = None
+        self._choose_side(choice.motion, frame)
         self.status.situation = choice.situation
         start = self.last.angles if self.last is not None else frame.q
         self._enter("getting_up")

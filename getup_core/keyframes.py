@@ -68,6 +68,8 @@ MOTION_FIELDS = {  # field -> (JSON Schema, description); the validator and the 
     "source": ({"type": "string"}, "where its numbers come from"),
     "next": ({"type": ["string", "null"]}, "motion that follows"),
     "mirror": ({"enum": ["none", "alternate"]}, "alternate: every other attempt runs mirrored"),
+    "spare_when_hot": ({"enum": [j for j in MOTORS if mirror_motor(j) != j]}, "a left/right joint the motion leans on: the first attempt "
+                       "runs mirrored when it is derated-hot and clearly hotter than its mirror joint"),
     "stiffness": ({"$ref": "#/definitions/stiffness"}, "stiffness at motion start"),
     "abort": ({"$ref": "#/definitions/bounds"}, "torso bounds at motion start [deg]"),
     "keyframes": ({"type": "array", "minItems": 1, "items": {"$ref": "#/definitions/item"}}, "keyframes and blocks"),
@@ -153,6 +155,7 @@ class Motion:
     abort: Bounds
     next: str | None = None
     mirror: str = "none"
+    spare_when_hot: str | None = None  # see selection.spare_side
     description: str = ""
     source: str = ""
     mirrored: bool = False
@@ -544,6 +547,9 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
     mirror = d.get("mirror", "none")
     if mirror not in ("none", "alternate"):
         raise ctx.err("motion.mirror", f"expected none or alternate, got {mirror!r}")
+    spare = d.get("spare_when_hot")
+    if spare is not None and (not isinstance(spare, str) or spare not in INDEX or mirror_motor(spare) == spare):
+        raise ctx.err("motion.spare_when_hot", f"expected a left or right joint name, got {spare!r}")
     nxt = d.get("next")
     if nxt is not None and not isinstance(nxt, str):
         raise ctx.err("motion.next", "expected a motion name or null")
@@ -553,6 +559,7 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
     items = _items(d["keyframes"], ctx, "motion.keyframes", limits)
     _check_played(items, ctx)
     return Motion(name=d["name"], items=items, stiffness=stiff, abort=abort, next=nxt, mirror=mirror,
+                  spare_when_hot=spare,
                   description=str(d.get("description", "")), source=str(d.get("source", "")))
 
 

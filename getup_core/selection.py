@@ -13,6 +13,9 @@
 | supine_arm_stretched | pitch < -45 deg and a shoulder pitch < -30 deg (arm above the head) | arm_stretched_back (mirrored for the right arm), then back |
 | prone | pitch >= 0 otherwise | front_fast; front after a failed front_fast |
 | supine | pitch < 0 otherwise | back (-> from_split -> stand) |
+
+`spare_side` picks the side of a motion with `spare_when_hot` for its first run: the mirrored side
+when the joint it leans on is hot and its mirror joint is not, the plain side the other way round.
 """
 from __future__ import annotations
 
@@ -21,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .joints import INDEX
+from .joints import INDEX, mirror_name
 from .kinematics import ArmGeometry, hand_position
 from .messages import SensorFrame
 
@@ -30,6 +33,8 @@ UPRIGHT_TILT, SIT_TILT, SPLIT_PITCH, SIDE_ROLL = D(20), D(35), D(50), D(50)
 FEET_LOADED_N = 15.0
 HAND_UNDER_CHEST_Y = 0.07
 ARM_STRETCHED_SHOULDER_DEG = -30.0  # a shoulder pitch below this: the arm is above the head
+HOT_C = 70.0  # the NAO firmware lowers a joint's stiffness limit from this reported temperature
+HOT_MARGIN_K = 5.0  # and the spared joint must be this much hotter than its mirror joint
 
 
 @dataclass(frozen=True)
@@ -100,3 +105,20 @@ def choose(frame: SensorFrame, attempt: int, failed: list[str], available: set[s
         motion = "front_fast" if frame.torso_pitch >= 0 else "back"
         mirrored = False
     return Choice(situation, motion, mirrored)
+
+
+def spare_side(frame: SensorFrame, joint: str | None) -> bool | None:
+    """Whether a motion that leans on `joint` (a left or right joint) should run mirrored: True
+    when `joint` reports a temperature where the firmware derates it and is clearly hotter than
+    its mirror joint, False when the mirror joint is the hot one, None (no preference) otherwise.
+    Why: a derated knee that stalls pulling its leg into the split stalls the same way on every
+    attempt (docs/methods.md, "The back's mirrored retry")."""
+    if joint is None:
+        return None
+    t = float(frame.temperature[INDEX[joint]])
+    t_other = float(frame.temperature[INDEX[mirror_name(joint)]])
+    if t > HOT_C and t > t_other + HOT_MARGIN_K:
+        return True
+    if t_other > HOT_C and t_other > t + HOT_MARGIN_K:
+        return False
+    return None

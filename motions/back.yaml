@@ -6,6 +6,9 @@ next: from_split
 # loaded and tip the robot back on every attempt of one side (docs/methods.md, "The back's
 # mirrored retry"); the retry pulls the other knee.
 mirror: alternate
+# The plain side's split pulls the right knee: when it is over 70 C and 5 C hotter than the left,
+# the first run is mirrored instead (and the other way round), then sides alternate.
+spare_when_hot: RKneePitch
 stiffness: {head: 0.2, left_arm: 0.6, right_arm: 0.6, left_leg: 0.9, right_leg: 0.9}
 abort:
   pitch: &id001 [-180.0, 10.0]

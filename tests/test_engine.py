@@ -159,6 +159,35 @@ def test_the_back_retry_runs_mirrored_so_the_split_pulls_the_other_knee():
     assert motions == ["back", "back (mirrored)", "back"]
 
 
+def _knees(f, right: float, left: float):
+    f.temperature[INDEX["RKneePitch"]], f.temperature[INDEX["LKneePitch"]] = right, left
+    return f
+
+
+@pytest.mark.parametrize("right, left, expected", [
+    (30, 30, None), (69, 40, None), (100, 75, True), (75, 100, False), (100, 96, None), (96, 100, None)])
+def test_spare_side_mirrors_only_for_a_derated_knee_clearly_hotter_than_the_other(right, left, expected):
+    assert selection.spare_side(_knees(frame(), right, left), "RKneePitch") is expected
+    assert selection.spare_side(_knees(frame(), right, left), None) is None
+
+
+@pytest.mark.parametrize("right, left, first", [(100, 75, "back (mirrored)"), (75, 100, "back"), (100, 97, "back")])
+def test_the_back_first_runs_on_the_side_that_spares_a_hot_right_knee_then_alternates(right, left, first):
+    """back.yaml's spare_when_hot: RKneePitch: the first run is mirrored when the right knee is the
+    hot one (the plain split pulls it), and the retries still change sides from there."""
+    e = engine()
+    for k in range(30):
+        e.step(_knees(frame(pitch_deg=-90, feet=0, t=k * 0.01, n=k), right, left))
+    n, motions = 30, []
+    for attempt in range(1, 4):
+        n += 1
+        req, st = e.step(_knees(frame(pitch_deg=-90, feet=0, n=n), right, left))
+        motions.append(st.motion)
+        n, req, st = _abort_then_lie(e, n, 200)
+    other = "back" if first == "back (mirrored)" else "back (mirrored)"
+    assert motions == [first, other, first]
+
+
 def test_help_state_after_the_last_attempt_is_soft():
     e = engine()
     _settle_lying(e, pitch=-90)

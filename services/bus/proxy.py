@@ -45,11 +45,17 @@ class BusRobot:
             self.truths[t.frame] = t
             self.cv.notify_all()
 
-    def _wait(self, frame: int) -> SensorFrame:
+    def _wait(self, frame: int, given: SensorFrame | None = None) -> SensorFrame:
+        """The sensor frame `frame` and its truth. With `given` (the reset reply's frame) only the
+        truth is awaited: the simulator republishes a waiting robot's frame, so a copy from before
+        the reset can still be in flight and sit under the same frame number."""
         with self.cv:
-            if not self.cv.wait_for(lambda: frame in self.frames and frame in self.truths, self.timeout):
+            ready = (lambda: frame in self.truths) if given is not None else \
+                (lambda: frame in self.frames and frame in self.truths)
+            if not self.cv.wait_for(ready, self.timeout):
                 raise TimeoutError(f"robot {self.robot}: no frame {frame} from the simulator within {self.timeout:g} s")
-            f = self.frames.pop(frame)
+            f = self.frames.pop(frame, None)
+            f = given if given is not None else f
             self._truth = self.truths.pop(frame)
             for k in [k for k in self.frames if k < frame]:
                 del self.frames[k]
@@ -70,7 +76,7 @@ class BusRobot:
             err = next((r.err.payload.to_string() for r in replies if r.err is not None), "no reply")
             raise RuntimeError(f"robot {self.robot}: reset failed: {err}")
         first = wire.decode("sensor_frame", ok[0].payload.to_bytes())
-        return self._wait(first.frame)
+        return self._wait(first.frame, given=first)
 
     def step(self, request: JointRequest) -> SensorFrame:
         self.pub.put(wire.encode("joint_request", JointRequest(request.angles, request.stiffness, self.frame_no)),
