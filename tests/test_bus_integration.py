@@ -119,6 +119,57 @@ def test_bus_proxy_robot_runs_the_same_trial_loop(tmp_path):
         assert np.array_equal(a.torso_position, b.torso_position) and a.frame == b.frame
 
 
+class _Payload:
+    def __init__(self, b: bytes):
+        self.b = b
+
+    def to_bytes(self) -> bytes:
+        return self.b
+
+
+class _Sample:
+    def __init__(self, b: bytes):
+        self.payload = _Payload(b)
+        self.ok, self.err = self, None
+
+
+class _RacySession:
+    """A fake Zenoh session for BusRobot.reset: while the reset query is out, a copy of frame 1
+    from before the reset (the simulator republishes a waiting robot's frame) arrives on the
+    sensors subscriber, then the new frame 1's truth; the reply carries the new frame 1."""
+
+    def __init__(self, stale, new, new_truth):
+        self.subs, self.stale, self.new, self.new_truth = {}, stale, new, new_truth
+
+    def declare_publisher(self, key):
+        return type("Pub", (), {"put": lambda *a, **k: None, "undeclare": lambda *a: None})()
+
+    def declare_subscriber(self, key, cb):
+        self.subs[key] = cb
+        return type("Sub", (), {"undeclare": lambda *a: None})()
+
+    def get(self, key, payload=None, timeout=None):
+        self.subs[K.sensors("r1")](_Sample(wire.encode("sensor_frame", self.stale)))
+        self.subs[K.truth("r1")](_Sample(wire.encode("ground_truth", self.new_truth)))
+        return [_Sample(wire.encode("sensor_frame", self.new))]
+
+
+def test_bus_proxy_reset_returns_the_reset_reply_frame_not_a_stale_republished_copy():
+    """The race behind a once-seen divergence of the test above: the stale frame 1 sits in the
+    proxy's dict when the new truth 1 arrives. reset must return the reply's frame."""
+    from getup_core.messages import GroundTruth
+    from services.bus.proxy import BusRobot
+    from tests.helpers import frame
+
+    stale, new = frame(pitch_deg=10, n=1), frame(pitch_deg=-90, n=1)
+    gt = GroundTruth(time=0.01, torso_position=np.zeros(3), torso_quaternion=np.array([0, 0, 0, 1.0]),
+                     torso_pitch=-1.57, torso_roll=0.0, com=np.zeros(3), frame=1)
+    robot = BusRobot(_RacySession(stale, new, gt), "r1", timeout=1.0)
+    first = robot.reset(TrialSpec(scenario="back", seed=4))
+    assert first.torso_pitch == new.torso_pitch and robot.frame_no == 1
+    assert robot.truth().frame == 1
+
+
 def test_rules_over_the_bus_start_penalty_attempt_penalty_and_return(tmp_path):
     """r1 has no controller: the 5 s start rule removes it; after the (shortened) removal the
     simulator puts it back standing. r2's 'controller' reports two attempts and gives up: the
