@@ -12,6 +12,20 @@ from services.bus import session as zs
 from services.bus import wire
 
 
+class Bytes(bytes):
+    def to_bytes(self) -> bytes:  # as Zenoh's ZBytes
+        return bytes(self)
+
+
+class Sample:
+    """A stand-in for a Zenoh sample (payload, attachment) and for a query reply (ok, err), so a
+    service's callback or the bus proxy can be fed without a session."""
+
+    def __init__(self, payload: bytes, attachment: bytes | None = None) -> None:
+        self.payload, self.attachment = Bytes(payload), attachment
+        self.ok, self.err = self, None
+
+
 @contextmanager
 def system(tmp: Path, services: list[tuple[str, str, list[str]]]):
     """Router + the given (name, module, args) services; yields (system, session)."""

@@ -20,7 +20,7 @@ from services.engine_setup import load_engine
 from services.loop import trial_loop
 from services.robot import SimRobot
 from services.sim.factory import TrialSpec
-from tests.bus_helpers import Collector, start_all, stats, system
+from tests.bus_helpers import Collector, Sample, start_all, stats, system
 
 K = Keys()
 SIM = "services.simulator_service"
@@ -119,20 +119,6 @@ def test_bus_proxy_robot_runs_the_same_trial_loop(tmp_path):
         assert np.array_equal(a.torso_position, b.torso_position) and a.frame == b.frame
 
 
-class _Payload:
-    def __init__(self, b: bytes):
-        self.b = b
-
-    def to_bytes(self) -> bytes:
-        return self.b
-
-
-class _Sample:
-    def __init__(self, b: bytes):
-        self.payload = _Payload(b)
-        self.ok, self.err = self, None
-
-
 class _RacySession:
     """A fake Zenoh session for BusRobot.reset: while the reset query is out, a copy of frame 1
     from before the reset (the simulator republishes a waiting robot's frame) arrives on the
@@ -149,9 +135,9 @@ class _RacySession:
         return type("Sub", (), {"undeclare": lambda *a: None})()
 
     def get(self, key, payload=None, timeout=None):
-        self.subs[K.sensors("r1")](_Sample(wire.encode("sensor_frame", self.stale)))
-        self.subs[K.truth("r1")](_Sample(wire.encode("ground_truth", self.new_truth)))
-        return [_Sample(wire.encode("sensor_frame", self.new))]
+        self.subs[K.sensors("r1")](Sample(wire.encode("sensor_frame", self.stale)))
+        self.subs[K.truth("r1")](Sample(wire.encode("ground_truth", self.new_truth)))
+        return [Sample(wire.encode("sensor_frame", self.new))]
 
 
 def test_bus_proxy_reset_returns_the_reset_reply_frame_not_a_stale_republished_copy():
@@ -400,10 +386,6 @@ def test_controller_holds_a_safe_request_when_frames_stop(tmp_path):
     svc = ControllerService(s, "r1")
     svc.start()
     time.sleep(0.5)
-
-    class Sample:
-        def __init__(self, p):
-            self.payload = type("P", (), {"to_bytes": lambda _s: p})()
 
     try:
         for k in range(1, 60):

@@ -145,20 +145,6 @@ def _abort_then_lie(e, n: int, lie_frames: int):
     return n, req, st
 
 
-def test_the_back_retry_runs_mirrored_so_the_split_pulls_the_other_knee():
-    """back (and from_split after it) alternates sides: a knee too hot to pull its leg into the split
-    is not asked again on the next attempt (motions/back.yaml)."""
-    e = engine()
-    _settle_lying(e, pitch=-90)
-    n, motions = 30, []
-    for attempt in range(1, 4):
-        n += 1
-        req, st = e.step(frame(pitch_deg=-90, feet=0, n=n))
-        motions.append(st.motion)
-        n, req, st = _abort_then_lie(e, n, 200)
-    assert motions == ["back", "back (mirrored)", "back"]
-
-
 def _knees(f, right: float, left: float):
     f.temperature[INDEX["RKneePitch"]], f.temperature[INDEX["LKneePitch"]] = right, left
     return f
@@ -171,10 +157,12 @@ def test_spare_side_mirrors_only_for_a_derated_knee_clearly_hotter_than_the_othe
     assert selection.spare_side(_knees(frame(), right, left), None) is None
 
 
-@pytest.mark.parametrize("right, left, first", [(100, 75, "back (mirrored)"), (75, 100, "back"), (100, 97, "back")])
-def test_the_back_first_runs_on_the_side_that_spares_a_hot_right_knee_then_alternates(right, left, first):
-    """back.yaml's spare_when_hot: RKneePitch: the first run is mirrored when the right knee is the
-    hot one (the plain split pulls it), and the retries still change sides from there."""
+@pytest.mark.parametrize("right, left, first", [
+    (30, 30, "back"), (100, 75, "back (mirrored)"), (75, 100, "back"), (100, 97, "back")])
+def test_the_back_spares_a_hot_right_knee_on_its_first_run_and_retries_on_the_other_side(right, left, first):
+    """back (and from_split after it) alternates sides, so a knee too hot to pull its leg into the
+    split is not asked again on the next attempt; with back.yaml's spare_when_hot: RKneePitch the
+    first run is mirrored when the right knee is the hot one (the plain split pulls it)."""
     e = engine()
     for k in range(30):
         e.step(_knees(frame(pitch_deg=-90, feet=0, t=k * 0.01, n=k), right, left))

@@ -2,7 +2,6 @@
 (services/simulator_service.py), driven with synthetic samples: no bus, no physics."""
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -11,19 +10,9 @@ from services.bus import wire
 from services.motion_loader import limits
 from services.sim.factory import TrialSpec
 from services.simulator_service import SimulatorService
+from tests.bus_helpers import Sample
 
 MS = 1_000_000  # ns
-
-
-class Bytes(bytes):
-    def to_bytes(self) -> bytes:  # as Zenoh's ZBytes
-        return bytes(self)
-
-
-@dataclass
-class Sample:
-    payload: Bytes
-    attachment: bytes | None
 
 
 def service():
@@ -34,7 +23,7 @@ def service():
 
 def answer(frame: int, sent_ns: int | None) -> Sample:
     req = JointRequest(np.zeros(N_MOTORS), np.ones(N_MOTORS), frame=frame)
-    return Sample(Bytes(wire.encode("joint_request", req)), None if sent_ns is None else wire.attachment(5, sent_ns))
+    return Sample(wire.encode("joint_request", req), None if sent_ns is None else wire.attachment(5, sent_ns))
 
 
 def test_split_adds_up_and_only_the_first_answer_is_timed(monkeypatch):
