@@ -45,7 +45,7 @@ from . import falls, selection
 from .abort import AbortConfig, crossing, interpolate, safe_fall_request
 from .balancer import Balancer, BalancerConfig
 from .compensation import Compensator, Entry
-from .joints import INDEX, N_MOTORS
+from .joints import INDEX, N_MOTORS, mirror_name
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
 from .kinematics import ArmGeometry, BodyModel, feet_reference_com_foot, measured_com_foot
 from .limits import JointLimits
@@ -303,7 +303,7 @@ class GetUpEngine:
         self.state_t = 0.0
         self.rest = falls.RestDetector(math.radians(self.cfg.rest_rate_deg_s), self.cfg.rest_frames)
         self.failed: list[str] = []
-        self.spare: dict[str, bool] = {}  # motion -> its side flipped to spare a hot joint (see _decide)
+        self.spare: dict[str, bool] = {}  # motion -> its side flipped to spare a hot joint (see _choose_side)
         self.last_frame_no: int | None = None
         self.unloaded_t = 0.0
         self.log_motions: list[tuple[float, str]] = []  # (time, motion) as started
@@ -360,15 +360,18 @@ class GetUpEngine:
         """`mirror: alternate`: every even attempt runs mirrored (by the engine's attempt count)."""
         return m.mirror == "alternate" and attempt % 2 == 0
 
-    def _choose_side(self, name: str, frame: SensorFrame) -> None:
+    def _choose_side(self, name: str, frame: SensorFrame, mirrored: bool) -> None:
         """On a motion's first run since the first attempt, a side that spares a hot joint
-        (selection.spare_side); later runs alternate from that side, so a retry still changes sides."""
+        (selection.spare_side); later runs alternate from that side, so a retry still changes sides.
+        `mirrored`: the situation's side (a one-sided situation runs the motion mirrored), so the
+        joint the chosen side leans on is the mirror of the one the motion names."""
         if self.status.attempt <= 1:
             self.spare = {}
         m = self.motions.get(name)
         if m is None or name in self.spare:
             return
-        prefer = selection.spare_side(frame, m.spare_when_hot)
+        joint = m.spare_when_hot
+        prefer = selection.spare_side(frame, mirror_name(joint) if mirrored and joint else joint)
         alt = self._alternates(m, self.status.attempt)
         self.spare[name] = False if prefer is None else prefer != alt
 
@@ -377,7 +380,7 @@ class GetUpEngine:
         if self.first_motion is not None:
             choice = selection.Choice("forced", self.first_motion, False)
             self.first_motion = None
-        self._choose_side(choice.motion, frame)
+        self._choose_side(choice.motion, frame, choice.mirrored)
         self.status.situation = choice.situation
         start = self.last.angles if self.last is not None else frame.q
         self._enter("getting_up")

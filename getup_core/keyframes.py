@@ -61,6 +61,7 @@ LIMB_LISTS = {"head": ("HeadYaw", "HeadPitch"),
               "left_arm": tuple("L" + j for j in ARM_ORDER), "right_arm": tuple("R" + j for j in ARM_ORDER),
               "left_leg": tuple("L" + j for j in LEG_ORDER), "right_leg": tuple("R" + j for j in LEG_ORDER)}
 STIFFNESS_GROUPS = {**LIMBS, "arms": ARMS, "legs": LEGS, "all": tuple(MOTORS)}
+SIDED_MOTORS = tuple(j for j in MOTORS if mirror_motor(j) != j)  # the motors a mirror moves to the other side
 
 MOTION_FIELDS = {  # field -> (JSON Schema, description); the validator and the schema both use these
     "name": ({"type": "string", "pattern": "^[a-z][a-z0-9_]*$"}, "unique motion name"),
@@ -68,7 +69,7 @@ MOTION_FIELDS = {  # field -> (JSON Schema, description); the validator and the 
     "source": ({"type": "string"}, "where its numbers come from"),
     "next": ({"type": ["string", "null"]}, "motion that follows"),
     "mirror": ({"enum": ["none", "alternate"]}, "alternate: every other attempt runs mirrored"),
-    "spare_when_hot": ({"enum": [j for j in MOTORS if mirror_motor(j) != j]}, "a left/right joint the motion leans on: the first attempt "
+    "spare_when_hot": ({"enum": list(SIDED_MOTORS)}, "a left/right joint the motion leans on: the first attempt "
                        "runs mirrored when it is derated-hot and clearly hotter than its mirror joint"),
     "stiffness": ({"$ref": "#/definitions/stiffness"}, "stiffness at motion start"),
     "abort": ({"$ref": "#/definitions/bounds"}, "torso bounds at motion start [deg]"),
@@ -548,7 +549,7 @@ def parse_motion(d, source: str = "<motion>", limits: JointLimits | None = None)
     if mirror not in ("none", "alternate"):
         raise ctx.err("motion.mirror", f"expected none or alternate, got {mirror!r}")
     spare = d.get("spare_when_hot")
-    if spare is not None and (not isinstance(spare, str) or spare not in INDEX or mirror_motor(spare) == spare):
+    if spare is not None and spare not in SIDED_MOTORS:
         raise ctx.err("motion.spare_when_hot", f"expected a left or right joint name, got {spare!r}")
     nxt = d.get("next")
     if nxt is not None and not isinstance(nxt, str):

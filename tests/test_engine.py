@@ -176,6 +176,22 @@ def test_the_back_spares_a_hot_right_knee_on_its_first_run_and_retries_on_the_ot
     assert motions == [first, other, first]
 
 
+def test_a_motion_the_situation_mirrors_spares_the_mirror_joint():
+    """A one-sided situation runs its motion mirrored, and the mirrored motion leans on the mirror
+    of the joint the motion names: with the right knee hot, a situation-mirrored back leans on the
+    cool left knee already and must stay mirrored (flipping it would load the hot knee)."""
+    e = engine()
+    hot_right = _knees(frame(pitch_deg=-90, feet=0), 100, 60)
+    e.status.attempt = 1
+    e._choose_side("back", hot_right, True)
+    e._start_motion("back", True, hot_right.q)
+    assert e.status.motion == "back (mirrored)"
+    e.spare = {}
+    e._choose_side("back", hot_right, False)
+    e._start_motion("back", False, hot_right.q)
+    assert e.status.motion == "back (mirrored)"
+
+
 def test_help_state_after_the_last_attempt_is_soft():
     e = engine()
     _settle_lying(e, pitch=-90)

@@ -50,12 +50,11 @@ class BusRobot:
         truth is awaited: the simulator republishes a waiting robot's frame, so a copy from before
         the reset can still be in flight and sit under the same frame number."""
         with self.cv:
-            ready = (lambda: frame in self.truths) if given is not None else \
-                (lambda: frame in self.frames and frame in self.truths)
-            if not self.cv.wait_for(ready, self.timeout):
+            if not self.cv.wait_for(lambda: frame in self.truths and (given is not None or frame in self.frames),
+                                    self.timeout):
                 raise TimeoutError(f"robot {self.robot}: no frame {frame} from the simulator within {self.timeout:g} s")
-            f = self.frames.pop(frame, None)
-            f = given if given is not None else f
+            received = self.frames.pop(frame, None)  # with `given`, a stale copy is dropped here
+            f = given if given is not None else received
             self._truth = self.truths.pop(frame)
             for k in [k for k in self.frames if k < frame]:
                 del self.frames[k]
