@@ -188,6 +188,8 @@ BAD = [
     (motion([kf(0.1, balance="on")]), "keyframe 0.balance: expected {setpoint_mm"),
     (motion([kf(0.1)], spare_when_hot="HeadYaw"), "motion.spare_when_hot: expected a left or right joint name, got 'HeadYaw'"),
     (motion([kf(0.1)], spare_when_hot="RKnee"), "motion.spare_when_hot: expected a left or right joint name, got 'RKnee'"),
+    (motion([kf(0.1)], spare_when_hot=["RKneePitch"]), "motion.spare_when_hot: expected a left or right joint name, got ['RKneePitch']"),
+    (motion([kf(0.1)], spare_when_hot="LHipYawPitch"), "motion.spare_when_hot: expected a left or right joint name, got 'LHipYawPitch'"),
     (motion([kf(0.1, compensation={"joint": "LHipPitch"})]), "keyframe 0.compensation: expected a list"),
     (motion([kf(0.1, compensation=[{"joint": "LHipYawPitch", "min": 5, "max": 2, "targets": {"LHipPitch": 1}}])]),
      "keyframe 0.compensation[0]: expected min and max of one sign with |min| < |max|"),
