@@ -4,7 +4,7 @@ import math
 import numpy as np
 
 from getup_core.joints import INDEX, N_MOTORS
-from getup_core.messages import SensorFrame
+from getup_core.messages import GroundTruth, SensorFrame
 
 
 def frame(pitch_deg=0.0, roll_deg=0.0, q=None, feet=25.0, gyro=(0.0, 0.0, 0.0), t=0.0, n=0) -> SensorFrame:
@@ -13,6 +13,17 @@ def frame(pitch_deg=0.0, roll_deg=0.0, q=None, feet=25.0, gyro=(0.0, 0.0, 0.0), 
                        torque=np.zeros(N_MOTORS), temperature=np.full(N_MOTORS, 30.0), gyro=np.array(gyro, float),
                        accel=np.array([0, 0, 9.81]), torso_pitch=math.radians(pitch_deg),
                        torso_roll=math.radians(roll_deg), fsr_left=np.full(4, feet / 8), fsr_right=np.full(4, feet / 8))
+
+
+FEET = ("l_ankle", "r_ankle")
+
+
+def truth(t=0.0, height=0.31, pitch_deg=0.0, roll_deg=0.0, contacts=FEET, rate=0.0, n=0) -> GroundTruth:
+    """The simulator's ground truth for one frame: a torso at `height` [m] with these angles [deg]
+    and pitch rate [rad/s], touching the ground with `contacts`."""
+    return GroundTruth(time=t, torso_position=np.array([0, 0, height]), torso_quaternion=np.array([0, 0, 0, 1.0]),
+                       torso_pitch=math.radians(pitch_deg), torso_roll=math.radians(roll_deg), com=np.zeros(3),
+                       contact_links=tuple(contacts), torso_angular_velocity=np.array([0.0, rate, 0.0]), frame=n)
 
 
 def pose(**deg) -> np.ndarray:

@@ -143,13 +143,11 @@ class _RacySession:
 def test_bus_proxy_reset_returns_the_reset_reply_frame_not_a_stale_republished_copy():
     """The race behind a once-seen divergence of the test above: the stale frame 1 sits in the
     proxy's dict when the new truth 1 arrives. reset must return the reply's frame."""
-    from getup_core.messages import GroundTruth
     from services.bus.proxy import BusRobot
-    from tests.helpers import frame
+    from tests.helpers import frame, truth
 
     stale, new = frame(pitch_deg=10, n=1), frame(pitch_deg=-90, n=1)
-    gt = GroundTruth(time=0.01, torso_position=np.zeros(3), torso_quaternion=np.array([0, 0, 0, 1.0]),
-                     torso_pitch=-1.57, torso_roll=0.0, com=np.zeros(3), frame=1)
+    gt = truth(t=0.01, height=0.05, pitch_deg=-90, contacts=(), n=1)
     robot = BusRobot(_RacySession(stale, new, gt), "r1", timeout=1.0)
     first = robot.reset(TrialSpec(scenario="back", seed=4))
     assert first.torso_pitch == new.torso_pitch and robot.frame_no == 1

@@ -1,20 +1,16 @@
 """How trials are judged: the per-attempt judge (getup_core/judging.py) on synthetic ground truth and
 on recorded trials, the standing criterion, the Wilson interval, the campaign summary."""
-import math
 from types import SimpleNamespace
 
-import numpy as np
 import pytest
 
-from getup_core.messages import GroundTruth
+from tests.helpers import FEET, truth
 from services.evaluate import summarize, wilson
 from getup_core.judging import Judge, fallen, upright_on_feet
 
 
-def gt(height=0.31, pitch=0.0, roll=0.0, contacts=("l_ankle", "r_ankle")):
-    return GroundTruth(time=0.0, torso_position=np.array([0, 0, height]), torso_quaternion=np.array([0, 0, 0, 1.0]),
-                       torso_pitch=math.radians(pitch), torso_roll=math.radians(roll), com=np.zeros(3),
-                       contact_links=tuple(contacts))
+def gt(height=0.31, pitch=0.0, roll=0.0, contacts=FEET):
+    return truth(height=height, pitch_deg=pitch, roll_deg=roll, contacts=contacts)
 
 
 @pytest.mark.parametrize("kw, ok", [
@@ -49,13 +45,10 @@ def test_summary_counts_and_percentiles():
     assert s["time_to_start_s"]["max"] == pytest.approx(0.4)
 
 
-FEET = ("l_ankle", "r_ankle")
 
 
 def gt_at(t, height=0.31, pitch=0.0, roll=0.0, contacts=FEET, rate=0.0):
-    return GroundTruth(time=t, torso_position=np.array([0, 0, height]), torso_quaternion=np.array([0, 0, 0, 1.0]),
-                       torso_pitch=math.radians(pitch), torso_roll=math.radians(roll), com=np.zeros(3),
-                       contact_links=tuple(contacts), torso_angular_velocity=np.array([0.0, rate, 0.0]))
+    return truth(t, height, pitch, roll, contacts, rate)
 
 
 LYING = dict(height=0.08, pitch=-90.0, contacts=("torso", "l_ankle"))

@@ -2,7 +2,6 @@
 (services/simulator_service.py), driven with synthetic samples: no bus, no physics."""
 from __future__ import annotations
 
-
 import numpy as np
 
 from getup_core.messages import N_MOTORS, JointRequest
