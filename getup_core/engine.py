@@ -42,10 +42,11 @@ import numpy as np
 
 from . import conditions as C
 from . import falls, selection
+from .sides import SidePlan
 from .abort import AbortConfig, crossing, interpolate, safe_fall_request
 from .balancer import Balancer, BalancerConfig
 from .compensation import Compensator, Entry
-from .joints import INDEX, N_MOTORS, mirror_name
+from .joints import INDEX, N_MOTORS
 from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
 from .kinematics import ArmGeometry, BodyModel, feet_reference_com_foot, measured_com_foot
 from .limits import JointLimits
@@ -302,8 +303,7 @@ class GetUpEngine:
         self.player: Player | None = None
         self.state_t = 0.0
         self.rest = falls.RestDetector(math.radians(self.cfg.rest_rate_deg_s), self.cfg.rest_frames)
-        self.failed: list[str] = []
-        self.spare: dict[str, bool] = {}  # motion -> its side flipped to spare a hot joint (see _choose_side)
+        self._new_series()
         self.last_frame_no: int | None = None
         self.unloaded_t = 0.0
         self.log_motions: list[tuple[float, str]] = []  # (time, motion) as started
@@ -346,8 +346,7 @@ class GetUpEngine:
 
     def _start_motion(self, name: str, mirror: bool, start: np.ndarray, bounds: Bounds | None = None) -> None:
         m = self.motions[name]
-        if self.spare.get(name, False) != self._alternates(m, self.status.attempt):
-            mirror = not mirror
+        mirror = self.sides.mirrored(m, mirror, self.status.attempt)
         if mirror:
             m = mirrored(m)
         self.player = self._player(m, start, bounds)
@@ -355,32 +354,21 @@ class GetUpEngine:
         self.status.motion = name + (" (mirrored)" if mirror else "")
         self.log_motions.append((self.time, self.status.motion))
 
-    @staticmethod
-    def _alternates(m: Motion, attempt: int) -> bool:
-        """`mirror: alternate`: every even attempt runs mirrored (by the engine's attempt count)."""
-        return m.mirror == "alternate" and attempt % 2 == 0
-
-    def _choose_side(self, name: str, frame: SensorFrame, mirrored: bool) -> None:
-        """On a motion's first run since the first attempt, a side that spares a hot joint
-        (selection.spare_side); later runs alternate from that side, so a retry still changes sides.
-        `mirrored`: the situation's side (a one-sided situation runs the motion mirrored), so the
-        joint the chosen side leans on is the mirror of the one the motion names."""
-        if self.status.attempt <= 1:
-            self.spare = {}
-        m = self.motions.get(name)
-        if m is None or name in self.spare:
-            return
-        joint = m.spare_when_hot
-        prefer = selection.spare_side(frame, mirror_name(joint) if mirrored and joint else joint)
-        alt = self._alternates(m, self.status.attempt)
-        self.spare[name] = False if prefer is None else prefer != alt
+    def _new_series(self, attempt: int = 0) -> None:
+        """A new series of attempts (the robot found fallen: after a reboot, a fall from standing,
+        or stood up out of help): the attempt count, the failed motions and the sides chosen
+        (sides.SidePlan) start afresh together, here and nowhere else."""
+        self.status.attempt = attempt
+        self.failed: list[str] = []
+        self.sides = SidePlan()
 
     def _decide(self, frame: SensorFrame) -> None:
         choice = selection.choose(frame, self.status.attempt, self.failed, set(self.motions), self.geometry)
         if self.first_motion is not None:
             choice = selection.Choice("forced", self.first_motion, False)
             self.first_motion = None
-        self._choose_side(choice.motion, frame, choice.mirrored)
+        if choice.motion in self.motions:
+            self.sides.decide(self.motions[choice.motion], frame, choice.mirrored, self.status.attempt)
         self.status.situation = choice.situation
         start = self.last.angles if self.last is not None else frame.q
         self._enter("getting_up")
@@ -545,7 +533,7 @@ class GetUpEngine:
         pitch, roll = frame.torso_pitch, frame.torso_roll
         tilted = falls.tilted(pitch, roll, self.cfg.fall_tilt_deg)
         if st.state == "starting":
-            st.attempt = 0
+            self._new_series()
             if selection.is_upright(frame):
                 # already up: ease into the stand pose (the stand motion), no get-up attempt
                 self.player = self._player(self.motions[self.cfg.stand_motion], self.limits.clip(frame.q))
@@ -554,8 +542,7 @@ class GetUpEngine:
                 self._enter("falling")
         if st.state in ("standing", "settling", "lifted") and tilted:
             self._enter("falling")
-            st.attempt = 0
-            self.failed = []
+            self._new_series()
             self.player = None
         if st.state == "standing" and selection.feet_load(frame) <= selection.FEET_LOADED_N:
             self.unloaded_t += FRAME_SECONDS
@@ -596,7 +583,7 @@ class GetUpEngine:
                 return safe_fall_request(frame.q, pitch, self.cfg.abort)
         if st.state == "help":
             if selection.is_upright(frame):
-                st.attempt = 1
+                self._new_series(attempt=1)
                 self._decide(frame)
             else:
                 return self._help_request(frame)

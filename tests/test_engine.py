@@ -8,6 +8,7 @@ from hypothesis import given, settings, strategies as st
 from getup_core import selection
 from getup_core.engine import EngineConfig, GetUpEngine
 from getup_core.joints import INDEX, N_MOTORS
+from getup_core.sides import SidePlan
 from services import motion_loader
 from tests.helpers import STAND_LEGS, frame, pose
 
@@ -180,16 +181,29 @@ def test_a_motion_the_situation_mirrors_spares_the_mirror_joint():
     """A one-sided situation runs its motion mirrored, and the mirrored motion leans on the mirror
     of the joint the motion names: with the right knee hot, a situation-mirrored back leans on the
     cool left knee already and must stay mirrored (flipping it would load the hot knee)."""
-    e = engine()
+    back = engine().motions["back"]
     hot_right = _knees(frame(pitch_deg=-90, feet=0), 100, 60)
-    e.status.attempt = 1
-    e._choose_side("back", hot_right, True)
-    e._start_motion("back", True, hot_right.q)
-    assert e.status.motion == "back (mirrored)"
-    e.spare = {}
-    e._choose_side("back", hot_right, False)
-    e._start_motion("back", False, hot_right.q)
-    assert e.status.motion == "back (mirrored)"
+    for situation_mirrored in (True, False):
+        plan = SidePlan()
+        plan.decide(back, hot_right, situation_mirrored, attempt=1)
+        assert plan.mirrored(back, situation_mirrored, attempt=1) is True
+        assert plan.mirrored(back, situation_mirrored, attempt=2) is False  # the retry changes sides
+
+
+def test_the_spared_side_holds_for_the_series_and_a_new_fall_asks_again():
+    """The side a hot knee chose on the first attempt rules the whole series of attempts, even when
+    the knees cool meanwhile; a fall from standing starts a new series that reads them afresh."""
+    back = engine().motions["back"]
+    plan = SidePlan()
+    plan.decide(back, _knees(frame(pitch_deg=-90, feet=0), 100, 60), False, attempt=1)
+    plan.decide(back, _knees(frame(pitch_deg=-90, feet=0), 40, 40), False, attempt=3)
+    assert [plan.mirrored(back, False, a) for a in (1, 2, 3)] == [True, False, True]
+    e = engine()
+    e.sides.decide(back, _knees(frame(pitch_deg=-90, feet=0), 100, 60), False, attempt=1)
+    e.status.state, e.status.attempt, e.failed = "standing", 2, ["front_fast"]
+    e.step(frame(pitch_deg=-90, feet=0, n=1))
+    assert e.status.state == "falling"
+    assert (e.status.attempt, e.failed, e.sides.spare) == (0, [], {})
 
 
 def test_help_state_after_the_last_attempt_is_soft():
