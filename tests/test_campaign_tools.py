@@ -163,14 +163,15 @@ def test_the_angles_oracle_swaps_the_torso_angles_and_undoes_its_patch():
     mod = _tool("truth_oracle")
     before = (SimRobot.step, SimRobot.reset, GetUpEngine.estimate_com_foot)
     for decisions_only in (False, True):
-        undo = mod.with_true_angles(decisions_only)
+        fused: dict = {}
+        undo = mod.with_true_angles(decisions_only, fused)
         robot, engine = SimRobot(), load_engine()
         try:
             frame = robot.reset(TrialSpec(scenario="front", seed=3, profile="lab"))
             for _ in range(5):
                 frame = robot.step(engine.step(frame)[0])
             assert (frame.torso_pitch, frame.torso_roll) == tuple(float(a) for a in robot.sim.true_angles())
-            fp, fr = mod.FUSED["angles"]
+            fp, fr = fused["angles"]
             assert abs(fp - frame.torso_pitch) + abs(fr - frame.torso_roll) > math.radians(0.01)
             fused_frame = dataclasses.replace(frame, torso_pitch=fp, torso_roll=fr)
             assert not np.array_equal(before[2](engine, frame), before[2](engine, fused_frame))

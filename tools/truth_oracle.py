@@ -65,22 +65,21 @@ def with_true_com_foot():
     return _patch(keep, lambda self, frame: last["cf"].copy())
 
 
-FUSED: dict = {}  # the last frame's fused (pitch, roll) under with_true_angles, as "angles"
-
-
-def with_true_angles(decisions_only: bool = False):
+def with_true_angles(decisions_only: bool = False, fused: dict | None = None):
     """Patch SimRobot so that every frame carries the simulator's true torso pitch and roll in
     place of the fused ones; with decisions_only, GetUpEngine's CoM_foot estimate is handed the
-    fused angles back (the frame it sees is otherwise the true-angle one)."""
+    fused angles back (the frame it sees is otherwise the true-angle one). `fused` (optional, the
+    caller's dict) receives the last frame's fused (pitch, roll) as "angles"."""
     estimate = GetUpEngine.estimate_com_foot
+    fused = {} if fused is None else fused
 
     def swap(robot, frame):
-        FUSED["angles"] = (frame.torso_pitch, frame.torso_roll)
+        fused["angles"] = (frame.torso_pitch, frame.torso_roll)
         p, r = robot.sim.true_angles()
         return dataclasses.replace(frame, torso_pitch=float(p), torso_roll=float(r))
 
     def fused_estimate(self, frame):
-        p, r = FUSED["angles"]
+        p, r = fused["angles"]
         return estimate(self, dataclasses.replace(frame, torso_pitch=p, torso_roll=r))
     return _patch(swap, fused_estimate if decisions_only else None)
 
