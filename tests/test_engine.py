@@ -206,6 +206,20 @@ def test_the_spared_side_holds_for_the_series_and_a_new_fall_asks_again():
     assert (e.status.attempt, e.failed, e.sides.spare) == (0, [], {})
 
 
+def test_a_robot_stood_up_out_of_help_starts_a_new_series():
+    """After the last attempt the engine asks for help; once someone stands the robot up, that is a
+    new series: attempt 1, no failed motions remembered, no side kept from the old series."""
+    e = engine()
+    _settle_lying(e, pitch=-90)
+    n = 30
+    for attempt in range(1, 5):
+        n, req, st = _abort_then_lie(e, n, 201)
+    assert st.state == "help" and e.failed and e.sides.spare
+    req, st = e.step(frame(q=pose(**STAND_LEGS), n=n + 1))
+    assert st.state != "help"
+    assert (st.attempt, e.failed, set(e.sides.spare) <= {st.motion}) == (1, [], True)
+
+
 def test_help_state_after_the_last_attempt_is_soft():
     e = engine()
     _settle_lying(e, pitch=-90)
