@@ -355,9 +355,9 @@ class GetUpEngine:
         self.log_motions.append((self.time, self.status.motion))
 
     def _new_series(self, attempt: int = 0) -> None:
-        """A new series of attempts (the robot found fallen: after a reboot, a fall from standing,
-        or stood up out of help): the attempt count, the failed motions and the sides chosen
-        (sides.SidePlan) start afresh together, here and nowhere else."""
+        """A new series of attempts (at a reboot, a fall from standing, or a robot stood up out of
+        help): the attempt count, the failed motions and the sides chosen (sides.SidePlan) start
+        afresh together, here and nowhere else."""
         self.status.attempt = attempt
         self.failed: list[str] = []
         self.sides = SidePlan()

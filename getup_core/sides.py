@@ -8,11 +8,11 @@ Three things decide it:
 - `mirror: alternate`: every even attempt flips the side, so a retry changes it, starting from
   the side the hot joint chose.
 
-A series of attempts begins when the robot is found fallen (after a reboot, a fall from standing,
-or being stood up out of `help`) and ends when it stands again. One `SidePlan` lives per series:
-the engine makes a new one at exactly those points, together with its attempt count and its list
-of failed motions, so that the side a hot knee chose on attempt 1 still rules attempt 3, and a
-new fall asks the temperatures again.
+A series of attempts begins at a reboot, at a fall from standing, or when someone stands the robot
+up out of `help`, and runs until the robot stands. One `SidePlan` lives per series: the engine
+makes a new one at exactly those points, together with its attempt count and its list of failed
+motions, so that the side a hot knee chose on attempt 1 still rules attempt 3, and a new fall
+asks the temperatures again.
 """
 from __future__ import annotations
 
