@@ -15,6 +15,12 @@ def frame(pitch_deg=0.0, roll_deg=0.0, q=None, feet=25.0, gyro=(0.0, 0.0, 0.0), 
                        torso_roll=math.radians(roll_deg), fsr_left=np.full(4, feet / 8), fsr_right=np.full(4, feet / 8))
 
 
+def hot_knees(f: SensorFrame, right: float, left: float) -> SensorFrame:
+    """`f` with the knees reporting these temperatures [C] (what `spare_when_hot` reads)."""
+    f.temperature[INDEX["RKneePitch"]], f.temperature[INDEX["LKneePitch"]] = right, left
+    return f
+
+
 FEET = ("l_ankle", "r_ankle")
 
 

@@ -8,9 +8,8 @@ from hypothesis import given, settings, strategies as st
 from getup_core import selection
 from getup_core.engine import EngineConfig, GetUpEngine
 from getup_core.joints import INDEX, N_MOTORS
-from getup_core.sides import SidePlan
 from services import motion_loader
-from tests.helpers import STAND_LEGS, frame, pose
+from tests.helpers import STAND_LEGS, frame, hot_knees, pose
 
 MOTIONS = motion_loader.load_dir()
 LIM = motion_loader.limits()
@@ -146,16 +145,11 @@ def _abort_then_lie(e, n: int, lie_frames: int):
     return n, req, st
 
 
-def _knees(f, right: float, left: float):
-    f.temperature[INDEX["RKneePitch"]], f.temperature[INDEX["LKneePitch"]] = right, left
-    return f
-
-
 @pytest.mark.parametrize("right, left, expected", [
     (30, 30, None), (69, 40, None), (100, 75, True), (75, 100, False), (100, 96, None), (96, 100, None)])
 def test_spare_side_mirrors_only_for_a_derated_knee_clearly_hotter_than_the_other(right, left, expected):
-    assert selection.spare_side(_knees(frame(), right, left), "RKneePitch") is expected
-    assert selection.spare_side(_knees(frame(), right, left), None) is None
+    assert selection.spare_side(hot_knees(frame(), right, left), "RKneePitch") is expected
+    assert selection.spare_side(hot_knees(frame(), right, left), None) is None
 
 
 @pytest.mark.parametrize("right, left, first", [
@@ -166,40 +160,23 @@ def test_the_back_spares_a_hot_right_knee_on_its_first_run_and_retries_on_the_ot
     first run is mirrored when the right knee is the hot one (the plain split pulls it)."""
     e = engine()
     for k in range(30):
-        e.step(_knees(frame(pitch_deg=-90, feet=0, t=k * 0.01, n=k), right, left))
+        e.step(hot_knees(frame(pitch_deg=-90, feet=0, t=k * 0.01, n=k), right, left))
     n, motions = 30, []
     for attempt in range(1, 4):
         n += 1
-        req, st = e.step(_knees(frame(pitch_deg=-90, feet=0, n=n), right, left))
+        req, st = e.step(hot_knees(frame(pitch_deg=-90, feet=0, n=n), right, left))
         motions.append(st.motion)
         n, req, st = _abort_then_lie(e, n, 200)
     other = "back" if first == "back (mirrored)" else "back (mirrored)"
     assert motions == [first, other, first]
 
 
-def test_a_motion_the_situation_mirrors_spares_the_mirror_joint():
-    """A one-sided situation runs its motion mirrored, and the mirrored motion leans on the mirror
-    of the joint the motion names: with the right knee hot, a situation-mirrored back leans on the
-    cool left knee already and must stay mirrored (flipping it would load the hot knee)."""
-    back = engine().motions["back"]
-    hot_right = _knees(frame(pitch_deg=-90, feet=0), 100, 60)
-    for situation_mirrored in (True, False):
-        plan = SidePlan()
-        plan.decide(back, hot_right, situation_mirrored, attempt=1)
-        assert plan.mirrored(back, situation_mirrored, attempt=1) is True
-        assert plan.mirrored(back, situation_mirrored, attempt=2) is False  # the retry changes sides
-
-
-def test_the_spared_side_holds_for_the_series_and_a_new_fall_asks_again():
-    """The side a hot knee chose on the first attempt rules the whole series of attempts, even when
-    the knees cool meanwhile; a fall from standing starts a new series that reads them afresh."""
-    back = engine().motions["back"]
-    plan = SidePlan()
-    plan.decide(back, _knees(frame(pitch_deg=-90, feet=0), 100, 60), False, attempt=1)
-    plan.decide(back, _knees(frame(pitch_deg=-90, feet=0), 40, 40), False, attempt=3)
-    assert [plan.mirrored(back, False, a) for a in (1, 2, 3)] == [True, False, True]
+def test_a_fall_from_standing_starts_a_new_series():
+    """A fall from standing starts a new series of attempts: the attempt count, the failed motions
+    and the sides kept (getup_core/sides.py) start afresh, so the knees are read again."""
+    back = MOTIONS["back"]
     e = engine()
-    e.sides.decide(back, _knees(frame(pitch_deg=-90, feet=0), 100, 60), False, attempt=1)
+    e.sides.decide(back, hot_knees(frame(pitch_deg=-90, feet=0), 100, 60), False, attempt=1)
     e.status.state, e.status.attempt, e.failed = "standing", 2, ["front_fast"]
     e.step(frame(pitch_deg=-90, feet=0, n=1))
     assert e.status.state == "falling"

@@ -4,9 +4,9 @@ from types import SimpleNamespace
 
 import pytest
 
-from tests.helpers import FEET, truth
-from services.evaluate import summarize, wilson
 from getup_core.judging import Judge, fallen, upright_on_feet
+from services.evaluate import summarize, wilson
+from tests.helpers import FEET, truth
 
 
 def gt(height=0.31, pitch=0.0, roll=0.0, contacts=FEET):
@@ -43,8 +43,6 @@ def test_summary_counts_and_percentiles():
     assert s["trials"] == 3 and s["successes"] == 2 and s["success_within_2_attempts"] == 1
     assert s["time_to_stand_s"]["p50"] == pytest.approx(6.0) and s["failures"] == {"gave_up": 1}
     assert s["time_to_start_s"]["max"] == pytest.approx(0.4)
-
-
 
 
 def gt_at(t, height=0.31, pitch=0.0, roll=0.0, contacts=FEET, rate=0.0):

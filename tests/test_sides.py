@@ -5,19 +5,39 @@ from dataclasses import replace
 
 from hypothesis import given, strategies as st
 
-from getup_core.joints import INDEX
 from getup_core.selection import spare_side
 from getup_core.sides import SidePlan
 from services import motion_loader
-from tests.helpers import frame
+from tests.helpers import frame, hot_knees
 
 MOTIONS = motion_loader.load_dir()
 
 
 def _knees(right: float, left: float):
-    f = frame(pitch_deg=-90, feet=0)
-    f.temperature[INDEX["RKneePitch"]], f.temperature[INDEX["LKneePitch"]] = right, left
-    return f
+    return hot_knees(frame(pitch_deg=-90, feet=0), right, left)
+
+
+def test_a_motion_the_situation_mirrors_spares_the_mirror_joint():
+    """A one-sided situation runs its motion mirrored, and the mirrored motion leans on the mirror
+    of the joint the motion names: with the right knee hot, a situation-mirrored back leans on the
+    cool left knee already and must stay mirrored (flipping it would load the hot knee)."""
+    back = MOTIONS["back"]
+    hot_right = _knees(100, 60)
+    for situation_mirrored in (True, False):
+        plan = SidePlan()
+        plan.decide(back, hot_right, situation_mirrored, attempt=1)
+        assert plan.mirrored(back, situation_mirrored, attempt=1) is True
+        assert plan.mirrored(back, situation_mirrored, attempt=2) is False  # the retry changes sides
+
+
+def test_the_spared_side_holds_for_the_series():
+    """The side a hot knee chose on the first attempt rules the whole series of attempts, even when
+    the knees cool meanwhile."""
+    back = MOTIONS["back"]
+    plan = SidePlan()
+    plan.decide(back, _knees(100, 60), False, attempt=1)
+    plan.decide(back, _knees(40, 40), False, attempt=3)
+    assert [plan.mirrored(back, False, a) for a in (1, 2, 3)] == [True, False, True]
 
 
 @given(right=st.sampled_from([30.0, 75.0, 100.0]), left=st.sampled_from([30.0, 75.0, 100.0]),
