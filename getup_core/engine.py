@@ -42,7 +42,6 @@ import numpy as np
 
 from . import conditions as C
 from . import falls, selection
-from .sides import SidePlan
 from .abort import AbortConfig, crossing, interpolate, safe_fall_request
 from .balancer import Balancer, BalancerConfig
 from .compensation import Compensator, Entry
@@ -51,6 +50,7 @@ from .keyframes import Block, Bounds, Keyframe, Motion, mirrored
 from .kinematics import ArmGeometry, BodyModel, feet_reference_com_foot, measured_com_foot
 from .limits import JointLimits
 from .messages import FRAME_SECONDS, JointRequest, SensorFrame, Status
+from .sides import SidePlan
 
 DEG = math.degrees
 _LHIP = INDEX["LHipPitch"]
@@ -367,8 +367,7 @@ class GetUpEngine:
         if self.first_motion is not None:
             choice = selection.Choice("forced", self.first_motion, False)
             self.first_motion = None
-        if choice.motion in self.motions:
-            self.sides.decide(self.motions[choice.motion], frame, choice.mirrored, self.status.attempt)
+        self.sides.decide(self.motions[choice.motion], frame, choice.mirrored, self.status.attempt)
         self.status.situation = choice.situation
         start = self.last.angles if self.last is not None else frame.q
         self._enter("getting_up")

@@ -92,7 +92,9 @@ class RobotRecord:
     penalties: list = field(default_factory=list)  # (time, reason, seconds)
 
     def summary(self) -> dict:
-        return {"falls": self.falls, "getups": self.getups, "successes": self.successes,
+        # `state` tells a fall still open when the summary is taken (fallen, or getting up) from a
+        # failed one: such a fall counts in `falls` (and `getups`) but not yet in `successes`
+        return {"falls": self.falls, "getups": self.getups, "successes": self.successes, "state": self.state,
                 "times_to_start_s": [round(t, 2) for t in self.times_to_start],
                 "times_to_stand_s": [round(t, 2) for t in self.times_to_stand],
                 "penalties": [{"time": round(t, 2), "reason": r, "seconds": s} for t, r, s in self.penalties]}

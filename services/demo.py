@@ -36,7 +36,7 @@ def main(args=None) -> int:
     for name, r in summary["robots"].items():
         print(f"  {name}: falls {r['falls']}, get-ups {r['getups']}, stood {r['successes']}, "
               f"times to start {r['times_to_start_s']} s, to stand {r['times_to_stand_s']} s, "
-              f"penalties {len(r['penalties'])}")
+              f"penalties {len(r['penalties'])}{_open_fall(r.get('state'))}")
         ok &= r["successes"] >= 1
     loop = summary["loop"]
     lat = loop.get("latency_ms") or {}
@@ -55,6 +55,12 @@ def main(args=None) -> int:
         print("demo: the supervisor reported no robots")
         return 1
     return 0 if ok else 1
+
+
+def _open_fall(state: str | None) -> str:
+    """A fall the run's end cut short is neither a success nor a failure: say so beside the counts."""
+    return {"getting_up": " (the last fall: still getting up at the end)",
+            "fallen": " (the last fall: still down at the end)"}.get(state or "", "")
 
 
 def in_process() -> int:

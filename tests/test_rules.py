@@ -43,6 +43,17 @@ def test_starting_in_time_and_standing_counts_a_success_with_its_times():
     assert rec.successes == 1 and rec.state == "playing" and not rec.penalties
 
 
+def test_the_summary_tells_a_fall_still_open_at_the_end_from_a_finished_one():
+    ref = R.Referee(R.get("spl2024"))
+    run(ref, "r1", [obs(0.0), obs(1.0, at_rest=True), obs(2.0, getting_up=True, attempt=1)])
+    s = ref.robots["r1"].summary()
+    assert (s["falls"], s["getups"], s["successes"], s["state"]) == (1, 1, 0, "getting_up")
+    run(ref, "r1", [obs(5.0 + 0.1 * k, fallen=False, upright=True) for k in range(11)])
+    assert ref.robots["r1"].summary()["state"] == "playing"
+    run(ref, "r2", [obs(0.0)])
+    assert ref.robots["r2"].summary()["state"] == "fallen"
+
+
 def test_two_failed_attempts_are_penalised_three_allowed_when_disturbed():
     ref = R.Referee(R.get("spl2024"))
     ev = run(ref, "a", [obs(0.0, at_rest=True), obs(1.0, getting_up=True, attempt=1), obs(3.0, getting_up=True, attempt=2)])
