@@ -528,7 +528,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the thesis's figure 6.1 panels, beside the same trial without the methods")
     p.add_argument("--no-aborts", action="store_true",
                    help="the engine never aborts: a failing attempt goes on until the robot has fallen")
-    p.add_argument("--snapshots", default=None, metavar="DIR")
+    p.add_argument("--snapshots", default=None, metavar="DIR",
+                   help="write PNG images every 0.25 s, and all of them in one image, DIR/<scenario>_sheet.png")
     _variant_args(p)
     p.set_defaults(fn=cmd_run)
 

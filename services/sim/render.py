@@ -1,7 +1,8 @@
 """PNG snapshots of the simulated robot (PyBullet's TinyRenderer works headless).
 
 The camera looks at the torso from the robot's left side (perpendicular to its head direction),
-so a get-up is seen in profile the way the thesis's figures show it.
+so a get-up is seen in profile the way the thesis's figures show it. `contact_sheet` lays a trial's
+snapshots out in one image, so that a failure can be looked at at a glance.
 """
 from __future__ import annotations
 
@@ -43,3 +44,27 @@ def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: 
     fig.savefig(path)
     plt.close(fig)
     return path
+
+
+def contact_sheet(paths: list[Path], out: str | Path, columns: int = 6, scale: float = 0.5) -> Path:
+    """The snapshots `paths` (in time order) as one grid image, each scaled by `scale`."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    if not paths:
+        raise ValueError("contact sheet: no snapshots to lay out")
+    images = [plt.imread(str(p)) for p in paths]
+    h, w = images[0].shape[:2]
+    rows = -(-len(images) // columns)
+    cols = min(columns, len(images))
+    fig = plt.figure(figsize=(cols * w * scale / 100, rows * h * scale / 100), dpi=100)
+    for i, im in enumerate(images):
+        ax = fig.add_axes([(i % cols) / cols, 1 - (i // cols + 1) / rows, 1 / cols, 1 / rows])
+        ax.imshow(im)
+        ax.axis("off")
+    out = Path(out)
+    fig.savefig(out)
+    plt.close(fig)
+    return out
