@@ -174,3 +174,10 @@ def test_first_motion_forces_the_first_decision(tmp_path):
     assert d["results"][0]["motions"][0] == "front"
     assert d["results"][0]["attempt_outcomes"][0]["motion"].startswith("front ") or \
         d["results"][0]["attempt_outcomes"][0]["motion"] == "front"
+
+
+def test_the_demo_prints_a_fall_the_end_cut_short_as_open():
+    from services.demo import _open_fall
+
+    assert "still getting up" in _open_fall("getting_up") and "still down" in _open_fall("fallen")
+    assert _open_fall("playing") == _open_fall("penalized") == _open_fall(None) == ""
