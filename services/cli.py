@@ -138,7 +138,7 @@ def cmd_sim(args) -> int:
     from getup_core.messages import JointRequest
     from services.sim import scenarios as S
     from services.sim.factory import build
-    from services.sim.render import snapshot
+    from services.sim.render import contact_sheet, sheet_path, snapshot
 
     if not (args.seconds > 0 and math.isfinite(args.seconds)):
         raise UsageError(f"--seconds {args.seconds}: must be a positive number")
@@ -149,14 +149,21 @@ def cmd_sim(args) -> int:
         req = JointRequest(start.pose, sc.hold)
         frames = int(round(args.seconds / 0.01))
         every = max(1, int(round(0.25 / 0.01)))
+        shots: list[Path] = []
+
+        def shoot(k: int) -> None:
+            shots.append(snapshot(sim, Path(args.snapshots) / f"{spec.scenario}_{k:05d}.png",
+                                  label=f"{spec.scenario} t={sim.time:.2f}s"))
+
         wall0 = time.perf_counter()
         for k in range(frames):
             if args.snapshots and k % every == 0:
-                snapshot(sim, Path(args.snapshots) / f"{spec.scenario}_{k:05d}.png", label=f"{spec.scenario} t={sim.time:.2f}s")
+                shoot(k)
             sim.step(req)
         wall = time.perf_counter() - wall0
         if args.snapshots:
-            snapshot(sim, Path(args.snapshots) / f"{spec.scenario}_{frames:05d}.png", label=f"{spec.scenario} t={sim.time:.2f}s")
+            shoot(frames)
+            contact_sheet(shots, sheet_path(args.snapshots, spec.scenario))
         gt = sim.ground_truth()
         out = {
             "scenario": spec.scenario, "seed": spec.seed, "randomize": spec.profile, "seconds": args.seconds,
@@ -518,7 +525,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("sim", help="hold a scenario's pose in the simulator and report ground truth")
     _common_world(p)
     p.add_argument("--seconds", type=float, default=2.0)
-    p.add_argument("--snapshots", default=None, metavar="DIR", help="write PNG images every 0.25 s")
+    p.add_argument("--snapshots", default=None, metavar="DIR",
+                   help="write a PNG every 0.25 s and all of them in DIR/<scenario>_sheet.png")
     p.set_defaults(fn=cmd_sim)
 
     p = sub.add_parser("run", help="one get-up trial: simulator and controller in lockstep, in one process")

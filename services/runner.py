@@ -40,13 +40,6 @@ def _failure_class(gt, status) -> str:
     return "not_stable"
 
 
-def _contact_sheet(shots: list[Path], folder: Path, scenario: str) -> None:
-    """This trial's snapshots in one image beside them (DIR/<scenario>_sheet.png)."""
-    from .sim.render import contact_sheet
-    if shots:
-        contact_sheet(shots, folder / f"{scenario}_sheet.png")
-
-
 def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: Trace | None = None,
               snapshots: str | None = None, max_seconds: float = MAX_SECONDS) -> dict:
     """One trial of `spec` with the engine `options` describe (ablations, aborts, motion set...)."""
@@ -71,14 +64,15 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
             _record(trace, robot.sim, frame, gt, status, engine)
         if snapshots and k % 25 == 0:
             from .sim.render import snapshot
-            shots.append(snapshot(robot.sim, Path(snapshots) / f"{spec.scenario}_{k:05d}.png",
-                     label=f"{spec.scenario} t={robot.sim.time:.2f}s {status.state} {status.motion or ''} {status.keyframe_name or ''}"))
+            label = f"{spec.scenario} t={robot.sim.time:.2f}s {status.state} {status.motion or ''} {status.keyframe_name or ''}"
+            shots.append(snapshot(robot.sim, Path(snapshots) / f"{spec.scenario}_{k:05d}.png", label=label))
         return judge.done
 
     try:
         trial_loop(robot, spec, engine.step, int(max_seconds / 0.01), observe)
-        if snapshots:
-            _contact_sheet(shots, Path(snapshots), spec.scenario)
+        if shots:  # drawn after the loop, so the sheet changes no trial
+            from .sim.render import contact_sheet, sheet_path
+            contact_sheet(shots, sheet_path(snapshots, spec.scenario))
         sim, cond = robot.sim, robot.condition
         judge.finish()
         outcomes = judge.outcomes()

@@ -37,3 +37,11 @@ def test_a_trial_with_snapshots_writes_its_sheet_beside_them(tmp_path):
 
     run_trial(TrialSpec(scenario="back", seed=1), snapshots=str(tmp_path), max_seconds=0.3)
     assert len(list(tmp_path.glob("back_0*.png"))) == 2 and (tmp_path / "back_sheet.png").exists()
+
+
+def test_sim_with_snapshots_writes_its_sheet_too(tmp_path):
+    from services.cli import main
+
+    assert main(["sim", "--scenario", "back", "--seconds", "0.3", "--snapshots", str(tmp_path)]) == 0
+    assert len(list(tmp_path.glob("back_0*.png"))) == 3, "t=0, 0.25 s and the end"
+    assert (tmp_path / "back_sheet.png").exists()

@@ -46,6 +46,11 @@ def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: 
     return path
 
 
+def sheet_path(folder: str | Path, scenario: str) -> Path:
+    """Where a trial's contact sheet goes: beside its snapshots, DIR/<scenario>_sheet.png."""
+    return Path(folder) / f"{scenario}_sheet.png"
+
+
 def contact_sheet(paths: list[Path], out: str | Path, columns: int = 6, scale: float = 0.5) -> Path:
     """The snapshots `paths` (in time order) as one grid image, each scaled by `scale`."""
     import matplotlib
