@@ -81,6 +81,7 @@ class PresetRow:
     pushes: tuple = ()  # (time [s], side) bottle pushes
     trials: int | None = None  # this row's seeds (default: the preset's)
     required: tuple = ()  # ((summary key, minimum), ...): what issue 10 requires of the row
+    first_motion: str | None = None  # start every trial with this motion (the slow Front's rows)
 
     def spec(self, seed: int) -> TrialSpec:
         return TrialSpec(scenario=self.scenario, seed=seed, profile=self.profile, slope_deg=self.slope_deg,
@@ -127,6 +128,8 @@ PRESETS: dict[str, tuple[PresetRow, ...]] = {
         PresetRow("demo back", "back", "demo", "required", "Back 78/82 per attempt", required=(("per_attempt_rate", 0.95), ("within_2_rate", 0.99))),
         PresetRow("dr front", "front", "dr", "required", "-", required=(("first_attempt_rate", 0.95),)),
         PresetRow("dr back", "back", "dr", "required", "-", required=(("first_attempt_rate", 0.95),)),
+        PresetRow("lab front, the slow Front first", "front", "lab", "variant", "Front (not measured alone)", first_motion="front_slow"),
+        PresetRow("demo front, the slow Front first", "front", "demo", "variant", "Front (not measured alone)", first_motion="front_slow"),
         PresetRow("lab split, bottle from behind", "split", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SPLIT, trials=40),
         PresetRow("lab split, bottle, all three ablated", "split", "lab", "ablation", "-", ABLATED, pushes=PUSH_SPLIT, trials=40),
         PresetRow("lab sitting, bottle from behind", "sitting", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SIT, trials=40),
@@ -217,7 +220,7 @@ def preset_table(name: str, trials: int | None = None, seed: int | None = None, 
     code = P.fingerprint(options.motions_dir)
     for row in rows:
         n = row.trials if row.trials and trials == d_trials else trials
-        row_options = replace(options, ablate=row.ablate)
+        row_options = replace(options, ablate=row.ablate, first_motion=row.first_motion or options.first_motion)
         prov = P.provenance(row.spec(seed), row_options, n, code)
         path = done.get(P.key(prov))
         if path is not None:

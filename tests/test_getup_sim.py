@@ -48,3 +48,21 @@ def test_the_backs_rescues_lift_a_trunk_that_leans_back_on_a_downhill(seed, resc
     played = {kf for kf, a in zip(trace.keyframe_name, trace.attempt) if a == 1 and kf}
     assert rescue in played, sorted(played)
     assert r["attempt_outcomes"][0]["outcome"] == "stood", r["attempt_outcomes"]
+
+
+def test_the_slow_front_tips_over_onto_the_seat_and_stands():
+    """The thesis's slow Front (motions/front_slow.yaml, only by --first-motion): a `lab` robot
+    (a tuning seed) pikes onto its head and feet, tips back over the feet onto its seat (the true
+    torso pitch below 30 deg with the hips on the ground), sits up into the split and stands
+    through FromSplit on the first attempt, judged by ground truth."""
+    from services.trace import Trace
+
+    trace = Trace()
+    r = run_trial(TrialSpec(scenario="front", seed=7000, profile="lab"), EngineOptions(first_motion="front_slow"),
+                  trace=trace, max_seconds=12.0)
+    first = r["attempt_outcomes"][0]
+    assert first["motion"] == "front_slow -> split_entry -> from_split" and first["outcome"] == "stood", r["attempt_outcomes"]
+    played = [kf for kf, a in zip(trace.keyframe_name, trace.attempt) if a == 1 and kf]
+    assert "TipOver_5" in played and "HalfSplitt_0" in played
+    seated = [p for p, kf in zip(trace.pitch_true, trace.keyframe_name) if kf == "ArmsBehind_6"]
+    assert seated and max(abs(p) for p in seated) < 30.0, "sitting upright before the sit-up"

@@ -63,3 +63,32 @@ def test_the_fingerprint_follows_every_motion_file(tmp_path):
     assert P.provenance(spec, opts, 5) != P.provenance(spec, opts, 6)
     assert P.provenance(spec, opts, 5) != P.provenance(TrialSpec(scenario="back", seed=1), opts, 5)
     assert P.index(Path(tmp_path)) == {}
+
+
+def test_a_rows_first_motion_reaches_the_engine_and_its_provenance(tmp_path, monkeypatch):
+    """A preset row that starts with another motion (the slow Front's rows) runs with it, and is
+    not taken for the plain row of the same robots."""
+    plain = R.PresetRow("none sitting", "sitting", "none", "validation", "-")
+    other = R.PresetRow("none sitting, stand first", "sitting", "none", "validation", "-", first_motion="stand")
+    monkeypatch.setitem(R.PRESETS, "a", (plain, other))
+    monkeypatch.setitem(R.PRESET_DEFAULTS, "a", (1, 500))
+    seen = []
+
+    def fake(spec, trials, **kw):
+        seen.append(kw["options"].first_motion)
+        return _fake(kw["options"])
+
+    monkeypatch.setattr(R, "evaluate", fake)
+    R.preset_table("a", workers=1, out=str(tmp_path))
+    assert seen == [None, "stand"]
+    a = json.loads((tmp_path / "a" / "none_sitting.json").read_text())
+    b = json.loads((tmp_path / "a" / "none_sitting_stand_first.json").read_text())
+    assert b["provenance"]["options"]["first_motion"] == "stand" and a["provenance"]["options"]["first_motion"] is None
+
+
+def _fake(options):
+    """A campaign summary with just what preset_row reads, and the provenance preset_table keys on."""
+    return {"per_attempt_rate": 1.0, "attempts_total": 1, "first_attempt_rate": 1.0, "first_attempt_successes": 1,
+            "trials": 1, "first_attempt_ci95": [0.2, 1.0], "successes": 1, "fell_after_standing": 0,
+            "failure_classes": {}, "success_within_2_attempts": 1,
+            "provenance": P.provenance(TrialSpec(scenario="sitting", seed=500), options, 1)}
