@@ -2,7 +2,8 @@ name: front_slow
 description: 'The thesis''s slow Front (MISSION 3.2: arms back, rise, tip over, FromSplit as its continuation): from the belly
   the legs spread and pike onto the head and the feet, the arms go over the head, and the hips open slowly so that the body
   tips back over the feet onto the seat; then the sit-up into the split (split_entry) and FromSplit. Not selected by the engine
-  (front_fast, then front, stand better on every profile; docs/methods.md); run it with --first-motion front_slow.'
+  (front, the retry after front_fast, stands more robots of lab, demo and dr; docs/methods.md); run it with --first-motion
+  front_slow.'
 source: B-Human coderelease2018 getUpEngine.cfg frontFreeJoints (the motion the thesis's Front was built from), keyframes 0-5,
   converted; tuned in simulation on lab seeds 7000+ (the arms over the head from RightTuck_3 on, TipOver_5 in 2.0 s instead of
   0.8, its wait, ArmsBehind_6 instead of keyframes 6-7, full stiffness)

@@ -53,7 +53,7 @@ def test_the_backs_rescues_lift_a_trunk_that_leans_back_on_a_downhill(seed, resc
 def test_the_slow_front_tips_over_onto_the_seat_and_stands():
     """The thesis's slow Front (motions/front_slow.yaml, only by --first-motion): a `lab` robot
     (a tuning seed) pikes onto its head and feet, tips back over the feet onto its seat (the true
-    torso pitch below 30 deg with the hips on the ground), sits up into the split and stands
+    torso pitch within 30 deg of upright once the arms go behind the back), sits up into the split and stands
     through FromSplit on the first attempt, judged by ground truth."""
     from services.trace import Trace
 
