@@ -8,6 +8,10 @@ source: B-Human coderelease2018 getUpEngine.cfg frontFreeJoints (the motion the 
   converted; tuned in simulation on lab seeds 7000+ (the arms over the head from RightTuck_3 on, TipOver_5 in 2.0 s instead of
   0.8, its wait, ArmsBehind_6 instead of keyframes 6-7, full stiffness)
 mirror: alternate
+# The right leg tucks under and then straightens the pike under load (RightTuck_3, Pike_4): a hot right knee
+# cannot, and the trunk stays on its head. When it is hot and the left is not, the first run is mirrored (demo
+# tuning seeds 7000-7049: 17 -> 25 of 50 first attempts; lab and dr 7000-7049 unchanged; docs/methods.md).
+spare_when_hot: RKneePitch
 next: split_entry
 stiffness: {head: 0.3, left_arm: 1.0, right_arm: 1.0, left_leg: 1.0, right_leg: 1.0}
 abort:
@@ -17,15 +21,15 @@ keyframes:
 - name: ArmsBack_0
   duration: 0.5
   head: [0.0, 0.0]
-  left_arm: [107.8, 74.4, -35.7, -80.2, -90.0, 0.0]
-  right_arm: [98.6, -73.7, 5.1, 73.4, 90.0, 0.0]
+  left_arm: &arms_back_left [107.8, 74.4, -35.7, -80.2, -90.0, 0.0]
+  right_arm: &arms_back_right [98.6, -73.7, 5.1, 73.4, 90.0, 0.0]
   left_leg: [0.0, 0.0, 0.0, 0.0, 52.86, 0.0]
   right_leg: [null, 0.0, 0.0, 0.0, 53.4, 0.0]
 - name: Spread_1
   duration: 0.3
   head: [0.0, 0.0]
-  left_arm: [107.8, 74.4, -35.7, -80.2, -90.0, 0.0]
-  right_arm: [98.6, -73.7, 5.1, 73.4, 90.0, 0.0]
+  left_arm: *arms_back_left
+  right_arm: *arms_back_right
   left_leg: [-65.62, 39.2, 27.73, -5.29, -11.4, 35.2]
   right_leg: [null, -43.2, 27.73, -5.8, -9.0, -35.8]
 - name: LeftPike_2
@@ -40,15 +44,15 @@ keyframes:
 - name: RightTuck_3
   duration: 0.2
   head: [0.0, 0.0]
-  left_arm: [-60.0, 10.0, -90.0, -2.0, -90.0, 0.0]
-  right_arm: [-60.0, -10.0, 90.0, 2.0, 90.0, 0.0]
+  left_arm: &arms_up_left [-60.0, 10.0, -90.0, -2.0, -90.0, 0.0]
+  right_arm: &arms_up_right [-60.0, -10.0, 90.0, 2.0, 90.0, 0.0]
   left_leg: [-65.62, 40.1, -88.0, -5.29, 10.9, 32.6]
   right_leg: [null, -39.2, -88.0, 121.47, 13.6, -30.8]
 - name: Pike_4
   duration: 0.4
   head: [0.0, 0.0]
-  left_arm: [-60.0, 10.0, -90.0, -2.0, -90.0, 0.0]
-  right_arm: [-60.0, -10.0, 90.0, 2.0, 90.0, 0.0]
+  left_arm: *arms_up_left
+  right_arm: *arms_up_right
   left_leg: [-65.62, 42.1, -88.0, -5.29, 11.9, 32.5]
   right_leg: [null, -45.29, -88.0, -5.9, 14.7, -23.1]
 # The hips open and the legs close slowly: at 0.8 s (B-Human's) the calibrated robot's tip-over often stalls over the feet
@@ -57,10 +61,10 @@ keyframes:
 - name: TipOver_5
   duration: 2.0
   head: [0.0, 0.0]
-  left_arm: [-60.0, 10.0, -90.0, -2.0, -90.0, 0.0]
-  right_arm: [-60.0, -10.0, 90.0, 2.0, 90.0, 0.0]
-  left_leg: [-29.3, -1.4, -68.1, -0.7, -22.6, 16.4]
-  right_leg: [null, -2.3, -74.4, 1.3, 0.1, -17.8]
+  left_arm: *arms_up_left
+  right_arm: *arms_up_right
+  left_leg: &seat_left [-29.3, -1.4, -68.1, -0.7, -22.6, 16.4]
+  right_leg: &seat_right [null, -2.3, -74.4, 1.3, 0.1, -17.8]
   wait:
     until: {var: torso_pitch, max: 30.0}
     max: 0.6
@@ -71,5 +75,5 @@ keyframes:
   head: [0.0, 0.0]
   left_arm: [115.0, 0.0, 20.0, -20.0, -30.0, 0.0]
   right_arm: [115.0, 0.0, -20.0, 20.0, 30.0, 0.0]
-  left_leg: [-29.3, -1.4, -68.1, -0.7, -22.6, 16.4]
-  right_leg: [null, -2.3, -74.4, 1.3, 0.1, -17.8]
+  left_leg: *seat_left
+  right_leg: *seat_right

@@ -138,7 +138,7 @@ def cmd_sim(args) -> int:
     from getup_core.messages import JointRequest
     from services.sim import scenarios as S
     from services.sim.factory import build
-    from services.sim.render import contact_sheet, sheet_path, snapshot
+    from services.sim.render import SNAPSHOT_EVERY_FRAMES, contact_sheet, sheet_path, snapshot
 
     if not (args.seconds > 0 and math.isfinite(args.seconds)):
         raise UsageError(f"--seconds {args.seconds}: must be a positive number")
@@ -148,7 +148,6 @@ def cmd_sim(args) -> int:
         sc = S.get(spec.scenario)
         req = JointRequest(start.pose, sc.hold)
         frames = int(round(args.seconds / 0.01))
-        every = max(1, int(round(0.25 / 0.01)))
         shots: list[Path] = []
 
         def shoot(k: int) -> None:
@@ -157,7 +156,7 @@ def cmd_sim(args) -> int:
 
         wall0 = time.perf_counter()
         for k in range(frames):
-            if args.snapshots and k % every == 0:
+            if args.snapshots and k % SNAPSHOT_EVERY_FRAMES == 0:
                 shoot(k)
             sim.step(req)
         wall = time.perf_counter() - wall0

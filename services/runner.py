@@ -52,6 +52,8 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
     times: list[float] = []
     shots: list[Path] = []
     violations = 0
+    if snapshots:
+        from .sim.render import SNAPSHOT_EVERY_FRAMES, contact_sheet, sheet_path, snapshot
 
     def observe(k, frame, req, status, gt) -> bool:
         nonlocal violations
@@ -62,8 +64,7 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
         times.append(gt.time)
         if trace is not None:
             _record(trace, robot.sim, frame, gt, status, engine)
-        if snapshots and k % 25 == 0:
-            from .sim.render import snapshot
+        if snapshots and k % SNAPSHOT_EVERY_FRAMES == 0:
             label = f"{spec.scenario} t={robot.sim.time:.2f}s {status.state} {status.motion or ''} {status.keyframe_name or ''}"
             shots.append(snapshot(robot.sim, Path(snapshots) / f"{spec.scenario}_{k:05d}.png", label=label))
         return judge.done
@@ -71,7 +72,6 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
     try:
         trial_loop(robot, spec, engine.step, int(max_seconds / 0.01), observe)
         if shots:  # drawn after the loop, so the sheet changes no trial
-            from .sim.render import contact_sheet, sheet_path
             contact_sheet(shots, sheet_path(snapshots, spec.scenario))
         sim, cond = robot.sim, robot.condition
         judge.finish()

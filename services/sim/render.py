@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 import pybullet as pb
 
+SNAPSHOT_EVERY_FRAMES = 25  # a snapshot every 0.25 s of 10 ms frames (`run` and `sim --snapshots`)
+
 
 def snapshot(sim, path: str | Path, width: int = 480, height: int = 360, label: str | None = None) -> Path:
     import matplotlib
