@@ -171,6 +171,21 @@ def test_the_back_spares_a_hot_right_knee_on_its_first_run_and_retries_on_the_ot
     assert motions == [first, other, first]
 
 
+@pytest.mark.parametrize("right, left, first", [
+    (30, 30, "front_slow"), (100, 75, "front_slow (mirrored)"), (75, 100, "front_slow")])
+def test_the_slow_front_spares_a_hot_right_knee_on_its_first_run(right, left, first):
+    """front_slow's right leg tucks under and straightens the pike (RightTuck_3, Pike_4), which a
+    hot right knee cannot; with front_slow.yaml's spare_when_hot: RKneePitch the left leg does it
+    when the right knee is the hot one, judged from the reported temperatures at the start."""
+    e = GetUpEngine(MOTIONS, LIM, EngineConfig(), first_motion="front_slow")
+    st = None
+    for k in range(31):
+        _, st = e.step(hot_knees(frame(pitch_deg=90, feet=0, t=k * 0.01, n=k), right, left))
+        if st.motion is not None:
+            break
+    assert st.motion == first
+
+
 def test_a_fall_from_standing_starts_a_new_series():
     """A fall from standing starts a new series of attempts: the attempt count, the failed motions
     and the sides kept (getup_core/sides.py) start afresh, so the knees are read again."""
