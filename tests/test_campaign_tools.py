@@ -209,3 +209,25 @@ def test_failure_conditions_bins_each_seed_once_and_names_a_bad_file(tmp_path, c
     assert mod.main([str(a), str(bad)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and str(bad) in err[0]
+
+
+def test_trace_trial_prints_measured_over_requested_and_refuses_an_unknown_joint(capsys):
+    """tools/trace_trial.py: a line names the keyframe and its wait, the true pitch and the ground
+    contacts, each joint as measured/requested in degrees, and the self-contacts' forces; an
+    unknown joint is a one-line error and exit code 2 (before any simulator is built)."""
+    import math
+
+    from getup_core.joints import INDEX
+    from getup_core.messages import Status
+    from tests.helpers import frame, truth
+
+    tt = _tool("trace_trial")
+    f = frame()
+    f.q[INDEX["RKneePitch"]], f.q_request[INDEX["RKneePitch"]] = math.radians(80.0), math.radians(-6.0)
+    st = Status(state="getting_up", motion="front_slow", keyframe_name="Pike_4", waiting_for="torso_pitch <= 30")
+    out = tt.line(f, st, truth(t=1.5, height=0.14, pitch_deg=131.0, contacts=("Head", "l_ankle")),
+                  ["RKneePitch"], INDEX, [("LBicep", "LTibia", 26.0)])
+    assert out.startswith(" 1.50 front_slow:Pike_4 wait[torso_pitch <= 30] pitch= 131.0 z=0.140 ground=Head,l_ankle")
+    assert "RKneePitch=80/-6" in out and out.endswith("| self LBicep-LTibia:26N")
+    assert tt.main(["--joints", "RKneePitch,NoSuchJoint"]) == 2
+    assert "NoSuchJoint" in capsys.readouterr().err
