@@ -1,7 +1,9 @@
 name: front_slow
 description: 'The thesis''s slow Front (MISSION 3.2: arms back, rise, tip over, FromSplit as its continuation): from the belly
-  the legs spread and pike onto the head and the feet, the arms go over the head, and the hips open slowly so that the body
-  tips back over the feet onto the seat; then the sit-up into the split (split_entry) and FromSplit. Not selected by the engine
+  the legs spread and pike onto the head and the feet, the arms are driven over the head (the legs stop them, and they push
+  on the legs), and the hips open slowly so that the body tips back over the feet onto the seat; an arm still above the
+  head is brought around the opened legs behind the back (the thesis''s arm backup); then the sit-up into the split
+  (split_entry) and FromSplit. Not selected by the engine
   (front, the retry after front_fast, stands more robots of lab, demo and dr; docs/methods.md); run it with --first-motion
   front_slow.'
 source: B-Human coderelease2018 getUpEngine.cfg frontFreeJoints (the motion the thesis's Front was built from), keyframes 0-5,
@@ -69,6 +71,29 @@ keyframes:
     until: {var: torso_pitch, max: 30.0}
     max: 0.6
     cancel: null
+# The thesis's arm backup (MISSION 3.2: "keep the arm in front, move the legs far away, bring the arm around the
+# legs"): an arm that stayed stretched above the head (a robot that fell with it there) is still up when the robot
+# sits, and ArmsBehind_6 would swing it down onto the legs; the sit-up and FromSplit then tip the robot back. The legs
+# open wide and the arm goes behind the back sideways, around them (front-arm-stretched, lab tuning seeds 7000-7049:
+# 22 -> 50 of 50 first attempts, demo 7000-7019 2 -> 14 of 20; on `front` it never plays: lab, demo and dr 7000-7049
+# unchanged; docs/methods.md). Only when seated: on its head (the tip-over stalled) the attempt is lost anyway.
+- if:
+    all:
+    - {var: torso_pitch, max: 60.0}
+    - any:
+      - {var: joint_angle, joint: LShoulderPitch, max: 30.0}
+      - {var: joint_angle, joint: RShoulderPitch, max: 30.0}
+  then:
+  - name: LegsFarAway
+    duration: 0.4
+    left_arm: [null, 76.0, -90.0, -2.0, -90.0, 0.0]
+    right_arm: [null, -76.0, 90.0, 2.0, 90.0, 0.0]
+    left_leg: [-29.3, 40.0, -68.1, -0.7, -22.6, 16.4]  # the seat's legs, hip rolls opened to 40 deg
+    right_leg: [null, -40.0, -74.4, 1.3, 0.1, -17.8]
+  - name: ArmsAroundLegs
+    duration: 0.6
+    left_arm: [115.0, 76.0, -90.0, -2.0, -90.0, 0.0]
+    right_arm: [115.0, -76.0, 90.0, 2.0, 90.0, 0.0]
 # Sitting: the arms behind the back, so that split_entry's sit-up finds the hands where back leaves them.
 - name: ArmsBehind_6
   duration: 0.4

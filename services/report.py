@@ -130,6 +130,7 @@ PRESETS: dict[str, tuple[PresetRow, ...]] = {
         PresetRow("dr back", "back", "dr", "required", "-", required=(("first_attempt_rate", 0.95),)),
         PresetRow("lab front, the slow Front first", "front", "lab", "variant", "Front: not evaluated", first_motion="front_slow"),
         PresetRow("demo front, the slow Front first", "front", "demo", "variant", "Front: not evaluated", first_motion="front_slow"),
+        PresetRow("lab front, arm stretched, the slow Front first", "front-arm-stretched", "lab", "variant", "Front's arm backup: not evaluated", first_motion="front_slow"),
         PresetRow("lab split, bottle from behind", "split", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SPLIT, trials=40),
         PresetRow("lab split, bottle, all three ablated", "split", "lab", "ablation", "-", ABLATED, pushes=PUSH_SPLIT, trials=40),
         PresetRow("lab sitting, bottle from behind", "sitting", "lab", "required", "8/8 did not fall", required=(("success_rate", 0.95),), pushes=PUSH_SIT, trials=40),

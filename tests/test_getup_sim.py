@@ -63,6 +63,23 @@ def test_the_slow_front_tips_over_onto_the_seat_and_stands():
     first = r["attempt_outcomes"][0]
     assert first["motion"] == "front_slow -> split_entry -> from_split" and first["outcome"] == "stood", r["attempt_outcomes"]
     played = [kf for kf, a in zip(trace.keyframe_name, trace.attempt) if a == 1 and kf]
-    assert "TipOver_5" in played and "HalfSplitt_0" in played
+    assert "TipOver_5" in played and "HalfSplitt_0" in played and "ArmsAroundLegs" not in played
     seated = [p for p, kf in zip(trace.pitch_true, trace.keyframe_name) if kf == "ArmsBehind_6"]
     assert seated and max(abs(p) for p in seated) < 30.0, "sitting upright before the sit-up"
+
+
+def test_the_slow_fronts_arm_backup_brings_a_stretched_arm_around_the_legs_and_stands():
+    """The thesis's arm backup of the slow Front: a `lab` robot that fell with its left arm
+    stretched above its head (a tuning seed whose first attempt tipped back out of FromSplit
+    without the backup) sits with that arm still up; the legs open, the arm goes around them
+    behind the back, and the robot stands on its first attempt, judged by ground truth. A robot
+    whose arms are where they should be never plays it (the front test above)."""
+    from services.trace import Trace
+
+    trace = Trace()
+    r = run_trial(TrialSpec(scenario="front-arm-stretched", seed=7000, profile="lab"),
+                  EngineOptions(first_motion="front_slow"), trace=trace, max_seconds=13.0)
+    first = r["attempt_outcomes"][0]
+    assert first["outcome"] == "stood", r["attempt_outcomes"]
+    played = [kf for kf, a in zip(trace.keyframe_name, trace.attempt) if a == 1 and kf]
+    assert "LegsFarAway" in played and "ArmsAroundLegs" in played
