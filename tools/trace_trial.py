@@ -23,15 +23,11 @@ DEFAULT_JOINTS = ("LShoulderPitch", "RShoulderPitch", "LHipPitch", "RHipPitch", 
                   "LAnklePitch", "RAnklePitch")
 
 
-def _short(link: str) -> str:
-    return link.replace("_link", "")
-
-
 def line(frame, status, truth, joints, index, self_contacts=None) -> str:
     """One trace line from a frame, the engine's status and the simulator's truth of that frame."""
     where = f"{status.motion}:{status.keyframe_name}" if status.motion else status.state
     wait = f" wait[{status.waiting_for}]" if status.waiting_for else ""
-    ground = ",".join(sorted({_short(c) for c in truth.contact_links}))
+    ground = ",".join(sorted(set(truth.contact_links)))
     angles = " ".join(f"{j}={math.degrees(frame.q[index[j]]):.0f}/{math.degrees(frame.q_request[index[j]]):.0f}"
                       for j in joints)
     out = (f"{truth.time:5.2f} {where}{wait} pitch={math.degrees(truth.torso_pitch):6.1f} "
@@ -43,7 +39,7 @@ def line(frame, status, truth, joints, index, self_contacts=None) -> str:
 
 def self_contacts(sim) -> list[tuple[str, str, float]]:
     """The robot's own links in contact, with the summed normal force per pair [N]."""
-    names = {i: _short(n) for n, i in sim.link_index.items()}
+    names = {i: n for n, i in sim.link_index.items()}
     force: dict[tuple[str, str], float] = {}
     for p in sim.client.getContactPoints(bodyA=sim.robot, bodyB=sim.robot):
         pair = tuple(sorted((names.get(p[3], str(p[3])), names.get(p[4], str(p[4])))))
