@@ -92,3 +92,20 @@ def _fake(options):
             "trials": 1, "first_attempt_ci95": [0.2, 1.0], "successes": 1, "fell_after_standing": 0,
             "failure_classes": {}, "success_within_2_attempts": 1,
             "provenance": P.provenance(TrialSpec(scenario="sitting", seed=500), options, 1)}
+
+
+def test_every_services_module_a_campaign_imports_is_fingerprinted():
+    """The fingerprint covers only the services files a trial runs (services/provenance.py); a module
+    that the campaign commands import and the fingerprint missed would let a changed trial pass for
+    a committed one. Checked in a fresh interpreter, so that this test's own imports do not count."""
+    import subprocess
+    import sys
+    code = ("import sys, services.evaluate, services.abort_bounds, services.setpoints, services.runner\n"
+            "print('\\n'.join(m.__file__ for k, m in sys.modules.items() if k.split('.')[0] == 'services'))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         cwd=Path(P.__file__).parent.parent).stdout.split()
+    covered = {p.resolve() for p in P._services_files()}
+    loaded = {Path(f).resolve() for f in out}
+    assert loaded and loaded <= covered, sorted(str(p) for p in loaded - covered)
+    # and the services' processes are not in it: changing the monitor leaves campaigns current
+    assert (Path(P.__file__).parent / "monitor_service.py").resolve() not in covered
