@@ -472,7 +472,7 @@ def cmd_up(args) -> int:
     system = up.build(args.robots, Path(args.out), port=args.port, scenario=args.scenario, falls=args.falls,
                       rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
                       monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
-                      prefix=args.prefix, nice=not args.no_nice)
+                      prefix=args.prefix)
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
@@ -632,8 +632,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-monitor", action="store_true", help="no terminal table")
     p.add_argument("--no-record", action="store_true", help="no MCAP recording")
     p.add_argument("--foxglove-port", type=int, default=None, help="serve the live topics to Foxglove on this port")
-    p.add_argument("--no-nice", action="store_true",
-                   help="run the supervisor and the monitor at the default CPU priority too (default: below the loop's)")
     p.set_defaults(fn=cmd_up)
 
     p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")

@@ -134,22 +134,11 @@ class System:
             s.close()
 
 
-# The 100 Hz loop (simulator, controllers, router) runs at the default CPU priority, the supervisor
-# and the monitor below it (their nice values), so that when the machine is busy the loop gets the
-# cores first: the supervisor's rules count in tenths of seconds and more, and the monitor is a view.
-BEST_EFFORT_NICE = {"supervisor": 5, "monitor": 10}
-
-
 def build(robots: int, out: Path, port: int | None = None, scenario: str | None = None, falls: str = "random",
           rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
           monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
-          controllers: bool = True, prefix: str = "", truth_detail: bool = True, nice: bool = True) -> System:
-    """nice: run the supervisor and the monitor at BEST_EFFORT_NICE (False: all at the default priority)."""
+          controllers: bool = True, prefix: str = "", truth_detail: bool = True) -> System:
     system = System(port or default_port(), out, prefix)
-
-    def niced(name: str) -> list[str]:
-        return ["--nice", str(BEST_EFFORT_NICE[name])] if nice else []
-
     system.add("router", "services.bus.router", ["--listen", system.endpoint], bus=False)
     sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile,
                 "--stats", str(out / "sim_stats.json")]
@@ -163,10 +152,9 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
             r = f"r{i + 1}"
             system.add(f"ctl-{r}", "services.controller_service", ["--robot", r, "--stats", str(out / f"ctl-{r}_stats.json")])
     if supervisor:
-        system.add("supervisor", "services.supervisor_service",
-                   ["--rules", rules, "--summary", str(out / "supervisor.json")] + niced("supervisor"))
+        system.add("supervisor", "services.supervisor_service", ["--rules", rules, "--summary", str(out / "supervisor.json")])
     if monitor or record or foxglove_port is not None:
-        args = ["--every", "5"] + niced("monitor")
+        args = ["--every", "5"]
         if record:
             args += ["--record", str(out / "recording.mcap")]
         if foxglove_port is not None:

@@ -405,30 +405,3 @@ def test_controller_holds_a_safe_request_when_frames_stop(tmp_path):
         svc.close()
         watcher.close()
         s.close()
-
-
-def test_up_runs_the_supervisor_and_the_monitor_below_the_loops_priority(tmp_path):
-    """The 100 Hz loop keeps the default CPU priority; the supervisor and the monitor run niced
-    (services/up.py), and every thread of a niced service, Zenoh's included, inherits it."""
-    from services import up
-
-    def argv(system, name):
-        return system.get(name).argv
-
-    s = up.build(1, tmp_path / "a", port=1)
-    assert argv(s, "supervisor")[-2:] == ["--nice", "5"] and "--nice" in argv(s, "monitor")
-    assert all("--nice" not in argv(s, n) for n in ("router", "sim", "ctl-r1"))
-    plain = up.build(1, tmp_path / "b", port=1, nice=False)
-    assert all("--nice" not in x.argv for x in plain.services)
-
-    base = os.getpriority(os.PRIO_PROCESS, 0)
-    with system(tmp_path, [("supervisor", SUP, ["--rules", "spl2024", "--nice", "5"])]) as (s, session):
-        start_all(s)
-        pid = s.get("supervisor").proc.pid
-        deadline = time.monotonic() + 20.0
-        while time.monotonic() < deadline and len(os.listdir(f"/proc/{pid}/task")) < 3:
-            time.sleep(0.1)  # until the session's threads run
-        tasks = os.listdir(f"/proc/{pid}/task")
-        assert len(tasks) >= 3, tasks
-        nices = [int(open(f"/proc/{pid}/task/{t}/stat").read().rsplit(")", 1)[1].split()[16]) for t in tasks]
-        assert all(n == min(base + 5, 19) for n in nices), nices

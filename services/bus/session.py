@@ -87,46 +87,9 @@ def add_arguments(ap) -> None:
     ap.add_argument("--prefix", default="", help="key prefix of this deployment (default: none)")
     ap.add_argument("--user", help="Zenoh user name (access control)")
     ap.add_argument("--password", help="Zenoh password (access control)")
-    ap.add_argument("--nice", type=_nice_value, default=0, metavar="N",
-                    help="run this service N steps below the default CPU priority (0..19; `up` runs the "
-                         "supervisor at 5 and the monitor at 10, so that the 100 Hz loop gets a busy machine's cores first)")
-
-
-def _nice_value(text: str) -> int:
-    import argparse
-
-    try:
-        n = int(text)
-    except ValueError:
-        n = -1
-    if not 0 <= n <= 19:
-        raise argparse.ArgumentTypeError(f"{text!r}: choose an integer 0..19")
-    return n
-
-
-def lower_priority(nice: int) -> None:
-    """Raise this process's nice value by `nice` (any user may lower its own priority). Called before
-    the session opens, so that every thread Zenoh and the service start later inherits it; the
-    threads already running (numpy's BLAS pool) are set to it one by one, as Linux keeps a nice value
-    per thread."""
-    if not nice:
-        return
-    os.nice(nice)
-    target = os.getpriority(os.PRIO_PROCESS, 0)
-    try:
-        tids = [int(t) for t in os.listdir("/proc/self/task")]
-    except OSError:  # no /proc: the threads started from now on still inherit it
-        return
-    for tid in tids:
-        try:
-            if os.getpriority(os.PRIO_PROCESS, tid) < target:
-                os.setpriority(os.PRIO_PROCESS, tid, target)
-        except OSError:  # the thread ended meanwhile
-            pass
 
 
 def from_args(args):
-    lower_priority(getattr(args, "nice", 0))
     return open_session(config(args.zenoh, connect=args.connect, listen=args.listen, user=args.user,
                                password=args.password))
 
