@@ -31,6 +31,20 @@ def _pin_one_core() -> int | None:
         return None
 
 
+def host() -> dict:
+    """Which machine a figure comes from: the CPU's model and count. This VM's host changes between
+    sessions (a faster CPU halves every time here), so a benchmark file names its CPU."""
+    import os
+
+    model = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            model = next((ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")), model)
+    except OSError:
+        pass
+    return {"cpu": model, "cpus": os.cpu_count(), "python": platform.python_version()}
+
+
 def reference_loop_ms() -> float:
     """Wall time of a fixed pure-Python loop (3 million additions) [ms]: how fast this machine is
     right now. On a shared VM it tells a slow machine from a slow simulator; it is reported, never
@@ -166,7 +180,8 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
     ref_before = reference_loop_ms()
     out = {"benchmark": "sim", "runs_per_workload": repeats, "simulated_seconds_per_run": seconds,
            "pinned_core": core, "physics_step_s": SIM.PHYSICS_STEP, "solver_iterations": iterations, "solver_inner_iterations": inner,
-           "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine()}
+           "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine(),
+           "host": host()}
     for name, fn, scenarios in (("getup", _getup_lockstep, ("back", "front")), ("lying_held", _lying_held, ("fall-front",))):
         sim_rtf, loop_rtf, ms = [], [], []
         for r in range(repeats):

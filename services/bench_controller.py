@@ -60,9 +60,10 @@ def paced(recordings: dict) -> np.ndarray:
 
 
 def run(repeats: int = 5) -> dict:
-    from services.bench import _pct
+    from services.bench import _pct, host, reference_loop_ms
     from services.engine_setup import load_engine
 
+    ref = reference_loop_ms()
     recordings = {s: record(s) for s in ("back", "front")}
     times_us = []
     states = set()
@@ -78,4 +79,5 @@ def run(repeats: int = 5) -> dict:
     tp = paced(recordings)
     return {"benchmark": "controller", "frames": int(t.size), "recordings": list(recordings),
             "states_seen": sorted(states), "step_ms": _pct(t),
-            "paced_frames": int(tp.size), "paced_step_ms": _pct(tp), "target_p99_ms": 0.3}
+            "paced_frames": int(tp.size), "paced_step_ms": _pct(tp), "target_p99_ms": 0.3,
+            "host": host(), "reference_loop_ms": {"before": ref, "after": reference_loop_ms()}}

@@ -46,7 +46,7 @@ def run(robots: int, seconds: float, seed: int = 0) -> dict:
     import subprocess
     import sys
 
-    from .bench import reference_loop_ms
+    from .bench import host, reference_loop_ms
 
     ref = reference_loop_ms()
     with tempfile.TemporaryDirectory(prefix="nao-bench-loop-") as d:
@@ -63,7 +63,7 @@ def run(robots: int, seconds: float, seed: int = 0) -> dict:
     for v in (loop.get("per_robot") or {}).values():
         v["first_late"] = [x[:3] for x in (v.get("first_late") or [])[:20]]
     return {"benchmark": "loop", "robots": robots, "seconds": seconds, "wall_s": round(wall, 1),
-            "cpus": os.cpu_count(), "frames": frames, "latency_ms": loop.get("latency_ms"),
+            "cpus": os.cpu_count(), "host": host(), "frames": frames, "latency_ms": loop.get("latency_ms"),
             "late_frames": loop.get("late_frames"), "missed_requests": loop.get("missed_requests"),
             "late_share": loop.get("late_share"),
             "machine_stalls": {"count": len(gaps), "max_ms": round(max((b - a for a, b in gaps), default=0) * 1e3, 1),
