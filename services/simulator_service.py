@@ -87,12 +87,21 @@ class _Robot:
     late_frames: int = 0
     late_at: list = field(default_factory=list)  # (frame, late|missed, loop time, monotonic time) of the first 500
     missed_requests: int = 0
+    lost_frames: int = 0  # frames late or unanswered by the next tick, each frame counted once
+    last_lost: int = -1
     resets: int = 0
     pushes: int = 0
     upright_s: float = 0.0
     push_after_s: float | None = None
     disturbed_until: float = -1.0
     last_truth: object = None
+
+
+def _lose(r: _Robot, frame_no: int) -> None:
+    """Count frame_no as lost once, however many ways it was late (the calls come in frame order)."""
+    if frame_no != r.last_lost:
+        r.lost_frames += 1
+        r.last_lost = frame_no
 
 
 class SimulatorService:
@@ -279,6 +288,7 @@ class SimulatorService:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0 or self.stop.is_set():
                     r.missed_requests += 1
+                    _lose(r, r.frame_no)
                     break
                 if r.answered.wait(min(0.1, remaining)):
                     break
@@ -313,11 +323,13 @@ class SimulatorService:
                 for r in self.robots.values():
                     if r.frames > 1 and not r.answered.is_set():
                         r.missed_requests += 1
+                        _lose(r, r.frame_no)
                         if len(r.late_at) < 500:
                             r.late_at.append((r.frame_no, "missed", round(time.monotonic() - t0, 2), time.monotonic()))
                     self._step(r)
                     if time.monotonic() > slot_end:
                         r.late_frames += 1
+                        _lose(r, r.frame_no)
                         if len(r.late_at) < 500:
                             r.late_at.append((r.frame_no, "late", round(time.monotonic() - t0, 2), time.monotonic()))
                 self.ticks += 1
@@ -344,7 +356,7 @@ class SimulatorService:
             lat = list(r.latencies_ms)
             all_lat += lat
             out["robots"][r.name] = {"frames": r.frames, "late_frames": r.late_frames,
-                                     "missed_requests": r.missed_requests, "pushes": r.pushes,
+                                     "missed_requests": r.missed_requests, "lost_frames": r.lost_frames, "pushes": r.pushes,
                                      "resets": r.resets, "latency_ms": _pct(lat), "first_late": r.late_at,
                                      "latency_split_ms": {"frame_to_request_send": _pct(r.out_ms),
                                                           "request_send_to_receipt": _pct(r.back_ms)},
@@ -355,7 +367,11 @@ class SimulatorService:
         out["frames"] = frames
         out["late_frames"] = late  # published after the end of their 10 ms slot
         out["missed_requests"] = missed  # the answer had not arrived by the next tick (lockstep: by the timeout)
-        out["late_share"] = round((late + missed) / frames, 6) if frames else None  # a frame late either way
+        # late + missed over frames: one frame can be both, so this exceeds 1 when the simulator cannot keep up
+        out["late_share"] = round((late + missed) / frames, 6) if frames else None
+        lost = sum(r.lost_frames for r in self.robots.values())
+        out["lost_frames"] = lost  # frames late, unanswered by the next tick, or both: each once
+        out["lost_share"] = round(lost / frames, 6) if frames else None
         out["latency_ms"] = _pct(all_lat)
         return out
 

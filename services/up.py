@@ -179,9 +179,11 @@ def summarize(system: System, seconds: float) -> dict:
         "team_penalties": sup.get("team_penalties"),
         "loop": {"latency_ms": sim.get("latency_ms"), "late_frames": sim.get("late_frames"),
                  "missed_requests": sim.get("missed_requests"), "late_share": sim.get("late_share"),
+                 "lost_frames": sim.get("lost_frames"), "lost_share": sim.get("lost_share"),
                  "frames": sim.get("frames"), "mode": sim.get("mode"),
                  "per_robot": {k: {"latency_ms": v["latency_ms"], "late_frames": v["late_frames"],
-                                   "missed_requests": v["missed_requests"], "pushes": v["pushes"],
+                                   "missed_requests": v["missed_requests"], "lost_frames": v.get("lost_frames"),
+                                   "pushes": v["pushes"],
                                    "first_late": v.get("first_late"), "latency_split_ms": v.get("latency_split_ms"),
                                    "late_answers": v.get("late_answers")}
                                for k, v in sim.get("robots", {}).items()}},

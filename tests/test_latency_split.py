@@ -60,3 +60,24 @@ def test_late_answers_are_listed_with_their_split(monkeypatch):
     svc._on_request(r)(answer(4, t0 + 9 * MS))
     assert r.late_answers == [(4, 12.0, 9.0, 3.0)] and r.latencies_ms == []
     assert r.request.frame == 4  # still the newest request: it runs if nothing better arrives
+
+
+def test_a_frame_both_late_and_unanswered_is_lost_once():
+    """late_share adds late frames and missed requests (one frame can be both); lost_frames counts
+    each frame once, so lost_share never exceeds 1."""
+    from services.simulator_service import _lose
+
+    svc, r = service()
+    r.frames = 4
+    for frame, late, missed in ((1, True, False), (2, True, True), (3, False, True), (4, False, False)):
+        r.frame_no = frame
+        if missed:
+            r.missed_requests += 1
+            _lose(r, frame)
+        if late:
+            r.late_frames += 1
+            _lose(r, frame)
+    s = svc.stats()
+    assert (s["late_frames"], s["missed_requests"], s["lost_frames"]) == (2, 2, 3)
+    assert s["late_share"] == 1.0 and s["lost_share"] == 0.75
+    assert s["robots"]["r1"]["lost_frames"] == 3
