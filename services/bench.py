@@ -32,8 +32,8 @@ def _pin_one_core() -> int | None:
 
 
 def host() -> dict:
-    """Which machine a figure comes from: the CPU's model and count. This VM's host changes between
-    sessions (a faster CPU halves every time here), so a benchmark file names its CPU."""
+    """Which machine a figure comes from: the CPU's model and count. This VM's host can change
+    between sessions, and every timing with it, so a benchmark file names its CPU."""
     import os
 
     model = platform.processor() or platform.machine()

@@ -97,11 +97,12 @@ class _Robot:
     last_truth: object = None
 
 
-def _lose(r: _Robot, frame_no: int) -> None:
-    """Count frame_no as lost once, however many ways it was late (the calls come in frame order)."""
-    if frame_no != r.last_lost:
+def _lose(r: _Robot, index: int) -> None:
+    """Count the robot's frame `index` (its count of frames published, which a reset does not
+    restart, unlike the frame number) as lost once, however many ways it was late."""
+    if index != r.last_lost:
         r.lost_frames += 1
-        r.last_lost = frame_no
+        r.last_lost = index
 
 
 class SimulatorService:
@@ -288,7 +289,7 @@ class SimulatorService:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0 or self.stop.is_set():
                     r.missed_requests += 1
-                    _lose(r, r.frame_no)
+                    _lose(r, r.frames)
                     break
                 if r.answered.wait(min(0.1, remaining)):
                     break
@@ -323,13 +324,13 @@ class SimulatorService:
                 for r in self.robots.values():
                     if r.frames > 1 and not r.answered.is_set():
                         r.missed_requests += 1
-                        _lose(r, r.frame_no)
+                        _lose(r, r.frames)
                         if len(r.late_at) < 500:
                             r.late_at.append((r.frame_no, "missed", round(time.monotonic() - t0, 2), time.monotonic()))
                     self._step(r)
                     if time.monotonic() > slot_end:
                         r.late_frames += 1
-                        _lose(r, r.frame_no)
+                        _lose(r, r.frames)
                         if len(r.late_at) < 500:
                             r.late_at.append((r.frame_no, "late", round(time.monotonic() - t0, 2), time.monotonic()))
                 self.ticks += 1

@@ -68,9 +68,8 @@ def test_a_frame_both_late_and_unanswered_is_lost_once():
     from services.simulator_service import _lose
 
     svc, r = service()
-    r.frames = 4
     for frame, late, missed in ((1, True, False), (2, True, True), (3, False, True), (4, False, False)):
-        r.frame_no = frame
+        r.frames = frame  # after publishing it; missed is seen at the next tick, before the next frame
         if missed:
             r.missed_requests += 1
             _lose(r, frame)
