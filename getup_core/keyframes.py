@@ -12,7 +12,8 @@ A motion file (motions/*.yaml, read by the shell, handed here as a dict) holds o
     keyframes:
       - name: sit_up                # a keyframe ...
         duration: 0.3               # [s], at least one 10 ms frame
-        head: [yaw, pitch]          # targets [deg]; null = keep the previous target
+        head: [yaw, pitch]          # targets [deg]; null = hold the joint's request at the keyframe's
+                                    # start (the previous target and its compensation offset)
         left_arm: [6 values]  right_arm: [6]  left_leg: [6]  right_leg: [6]
         joints: {LHipPitch: -40}    # single targets (override the limb lists)
         off: [RShoulderPitch]       # these joints get stiffness 0 for this keyframe
@@ -80,7 +81,7 @@ KEYFRAME_FIELDS = {
     "name": ({"type": "string"}, "label shown in status and reports"),
     "duration": ({"type": "number", "minimum": FRAME}, "seconds, at least one 10 ms frame"),
     **{k: ({"type": "array", "minItems": len(v), "maxItems": len(v), "items": {"type": ["number", "null"]}},
-           f"targets [deg] for {', '.join(v)}; null = keep") for k, v in LIMB_LISTS.items()},
+           f"targets [deg] for {', '.join(v)}; null = hold the request at the keyframe's start") for k, v in LIMB_LISTS.items()},
     "joints": ({"type": "object", "additionalProperties": {"type": "number"}}, "single joint targets [deg]"),
     "off": ({"type": "array", "items": {"type": "string"}}, "joints without stiffness during this keyframe"),
     "stiffness": ({"$ref": "#/definitions/stiffness"}, "stiffness changes that persist"),

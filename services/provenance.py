@@ -50,12 +50,12 @@ def _services_files() -> list[Path]:
 
 def fingerprint(motions_dir: str | None = None) -> str:
     """A hash of every source and data file a trial depends on (the motion set the run uses)."""
-    services = Path(__file__).parent
-    roots = {"getup_core": Path(getup_core.__file__).parent, "services": services,
-             "urdf": F.ROOT / "urdf", "motions": Path(motions_dir) if motions_dir else motion_loader.MOTIONS_DIR}
+    motions = Path(motions_dir) if motions_dir else motion_loader.MOTIONS_DIR
+    roots = {"getup_core": (Path(getup_core.__file__).parent, _files), "services": (Path(__file__).parent, lambda _: _services_files()),
+             "urdf": (F.ROOT / "urdf", _files), "motions": (motions, _files)}
     h = hashlib.sha256()
-    for name, root in roots.items():
-        for p in (_services_files() if root == services else _files(root)):
+    for name, (root, files) in roots.items():
+        for p in files(root):
             h.update(f"{name}/{p.relative_to(root).as_posix()}\0".encode())
             h.update(p.read_bytes())
             h.update(b"\0")
