@@ -32,8 +32,8 @@ def _pin_one_core() -> int | None:
 
 
 def host() -> dict:
-    """Which machine a figure comes from: the CPU's model and count. This VM's host can change
-    between sessions, and every timing with it, so a benchmark file names its CPU."""
+    """Which machine a figure comes from: the CPU's model and count. This VM's speed changes
+    from hour to hour and its host may change between sessions, so a benchmark file names its CPU."""
     import os
 
     model = platform.processor() or platform.machine()
