@@ -97,12 +97,21 @@ class _Robot:
     last_truth: object = None
 
 
-def _lose(r: _Robot, index: int) -> None:
-    """Count the robot's frame `index` (its count of frames published, which a reset does not
-    restart, unlike the frame number) as lost once, however many ways it was late."""
-    if index != r.last_lost:
+def _count_loss(r: _Robot, kind: str, t0: float | None = None) -> None:
+    """One late frame or missed request (kind "late" or "missed") of the robot's last published
+    frame: its counter; the frame as lost, once however many ways it was late (keyed on the count
+    of frames published, which a reset does not restart, unlike the frame number); and, given the
+    loop's start t0, its place among the first 500 listed."""
+    if kind == "late":
+        r.late_frames += 1
+    else:
+        r.missed_requests += 1
+    if r.frames != r.last_lost:
         r.lost_frames += 1
-        r.last_lost = index
+        r.last_lost = r.frames
+    if t0 is not None and len(r.late_at) < 500:
+        now = time.monotonic()
+        r.late_at.append((r.frame_no, kind, round(now - t0, 2), now))
 
 
 class SimulatorService:
@@ -288,8 +297,7 @@ class SimulatorService:
             while not r.answered.is_set():
                 remaining = deadline - time.monotonic()
                 if remaining <= 0 or self.stop.is_set():
-                    r.missed_requests += 1
-                    _lose(r, r.frames)
+                    _count_loss(r, "missed")
                     break
                 if r.answered.wait(min(0.1, remaining)):
                     break
@@ -323,16 +331,10 @@ class SimulatorService:
                 slot_end = next_tick + FRAME_SECONDS
                 for r in self.robots.values():
                     if r.frames > 1 and not r.answered.is_set():
-                        r.missed_requests += 1
-                        _lose(r, r.frames)
-                        if len(r.late_at) < 500:
-                            r.late_at.append((r.frame_no, "missed", round(time.monotonic() - t0, 2), time.monotonic()))
+                        _count_loss(r, "missed", t0)
                     self._step(r)
                     if time.monotonic() > slot_end:
-                        r.late_frames += 1
-                        _lose(r, r.frames)
-                        if len(r.late_at) < 500:
-                            r.late_at.append((r.frame_no, "late", round(time.monotonic() - t0, 2), time.monotonic()))
+                        _count_loss(r, "late", t0)
                 self.ticks += 1
                 if time.monotonic() > slot_end:
                     self.tick_late += 1

@@ -65,18 +65,17 @@ def test_late_answers_are_listed_with_their_split(monkeypatch):
 def test_a_frame_both_late_and_unanswered_is_lost_once():
     """late_share adds late frames and missed requests (one frame can be both); lost_frames counts
     each frame once, so lost_share never exceeds 1."""
-    from services.simulator_service import _lose
+    from services.simulator_service import _count_loss
 
     svc, r = service()
     for frame, late, missed in ((1, True, False), (2, True, True), (3, False, True), (4, False, False)):
         r.frames = frame  # after publishing it; missed is seen at the next tick, before the next frame
-        if missed:
-            r.missed_requests += 1
-            _lose(r, frame)
         if late:
-            r.late_frames += 1
-            _lose(r, frame)
+            _count_loss(r, "late", t0=0.0)
+        if missed:
+            _count_loss(r, "missed", t0=0.0)
     s = svc.stats()
     assert (s["late_frames"], s["missed_requests"], s["lost_frames"]) == (2, 2, 3)
     assert s["late_share"] == 1.0 and s["lost_share"] == 0.75
     assert s["robots"]["r1"]["lost_frames"] == 3
+    assert [kind for _, kind, *_ in r.late_at] == ["late", "late", "missed", "missed"]
