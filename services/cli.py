@@ -419,7 +419,15 @@ def cmd_play(args) -> int:
         raise UsageError(f"--scenario {args.scenario!r}: choose a lying or falling scenario")
     if not (0.0 <= args.stand_seconds <= 600.0):
         raise UsageError(f"--stand-seconds {args.stand_seconds:g}: must be within 0..600")
+    if not (1 <= args.robots <= 1000):
+        raise UsageError(f"--robots {args.robots}: must be 1..1000")
+    if args.workers < 1:
+        raise UsageError(f"--workers {args.workers}: must be at least 1")
+    if not (0.0 <= args.walk_seconds <= 3600.0):
+        raise UsageError(f"--walk-seconds {args.walk_seconds:g}: must be within 0..3600")
     _motions_ok()
+    if args.robots > 1:
+        return _play_campaign(args, P)
     names = P.LEG_JOINTS
     print("get-up  stood  attempts  " + "  ".join(f"{n[:1]}{n[1:].replace('HipYawPitch', 'HYP').replace('Pitch', 'P').replace('Roll', 'R'):>7s}" for n in names))
 
@@ -428,13 +436,25 @@ def cmd_play(args) -> int:
         print(f"{r.index:6d}  {'yes' if r.stood else 'NO':5s}  {outs:8s}  " + "  ".join(f"{r.temperatures[n]:8d}" for n in names),
               flush=True)
 
-    if not (0.0 <= args.walk_seconds <= 3600.0):
-        raise UsageError(f"--walk-seconds {args.walk_seconds:g}: must be within 0..3600")
     recs = P.play(args.getups, seed=args.seed, profile=args.randomize, scenario=args.scenario,
                   stand_s=args.stand_seconds, walk_s=args.walk_seconds, progress=show)
     summ = P.summary(recs)
     print(json.dumps(summ, indent=2))
     _write_json(args.json, {"summary": summ, "getups": [r.to_dict() for r in recs]})
+    return 0
+
+
+def _play_campaign(args, P) -> int:
+    """`play --robots N`: one line per robot as it finishes, then the pooled per-attempt figures."""
+    def show(seed, recs):
+        summ = P.summary(recs)
+        print(f"robot {seed}: stood {summ['stood']}/{summ['getups']} get-ups, attempts {summ['attempts_stood']}/"
+              f"{summ['attempts']}, knees {summ['knee_C']['first']:.0f} -> {summ['knee_C']['last']:.0f} C", flush=True)
+
+    out = P.campaign(args.robots, args.getups, seed=args.seed, workers=args.workers, progress=show,
+                     profile=args.randomize, scenario=args.scenario, stand_s=args.stand_seconds, walk_s=args.walk_seconds)
+    print(P.format_campaign(out), end="")
+    _write_json(args.json, out)
     return 0
 
 
@@ -608,6 +628,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--stand-seconds", type=float, default=2.0, help="standing between a get-up and the next fall")
     p.add_argument("--walk-seconds", type=float, default=0.0,
                    help="walking-like load on the leg motors' heat between a get-up and the next fall (thermal model only)")
+    p.add_argument("--robots", type=int, default=1,
+                   help="play this many robots (seeds SEED, SEED+1, ...) and pool their attempts by the legs' heat")
+    p.add_argument("--workers", type=int, default=1, help="(with --robots) processes")
     p.add_argument("--json", default=None, metavar="FILE")
     p.set_defaults(fn=cmd_play)
 

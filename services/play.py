@@ -10,6 +10,10 @@ Between a stand and the next fall the robot may also "walk" for `walk_s`: the si
 walking engine, so only the motors' thermal model advances, with the walking-like currents of
 WALK_CURRENT_A in the leg motors (limited by the firmware's heat limit, which cuts the current a
 hot motor may draw); the pose and everything else wait. That is how a game heats a NAO.
+
+`campaign` plays several robots (seeds seed, seed+1, ...) and pools their attempts by how hot the
+legs were when each get-up began (the hottest reported knee or ankle pitch): the thesis's two-day
+demo, where the heat came from play, per attempt (its 91.4 %), band by band.
 """
 from __future__ import annotations
 
@@ -44,10 +48,17 @@ class GetUpRecord:
     stood: bool
     attempts: list[dict]
     temperatures: dict[str, int]  # reported, after the get-up and its stand
+    start_temperatures: dict[str, int]  # reported, when the get-up's fall began
 
     def to_dict(self) -> dict:
         return {"index": self.index, "start_s": round(self.start_s, 2), "stood": self.stood,
-                "attempts": self.attempts, "temperatures_C": self.temperatures}
+                "attempts": self.attempts, "temperatures_C": self.temperatures,
+                "start_temperatures_C": self.start_temperatures}
+
+
+def reported_leg_temperatures(sim) -> dict[str, int]:
+    """The leg joints' temperatures as the firmware reports them (whole degrees)."""
+    return {name: int(round(float(sim.act.temperature[INDEX[name]]))) for name in LEG_JOINTS}
 
 
 def walk_heat(sim, seconds: float, dt: float = 0.1) -> None:
@@ -81,6 +92,7 @@ def play(getups: int, seed: int = 0, profile: str = "none", scenario: str = "bac
         push_from = "back"
         for index in range(1, getups + 1):
             t0 = sim.time
+            start_temps = reported_leg_temperatures(sim)
             judge = Judge(JudgeConfig(), start=begin)
             while not judge.done and sim.time - t0 < MAX_GETUP_S:
                 req, status = engine.step(frame)
@@ -96,8 +108,7 @@ def play(getups: int, seed: int = 0, profile: str = "none", scenario: str = "bac
                 frame = sim.step(req)
             if walk_s > 0:
                 walk_heat(sim, walk_s)
-            temps = {name: int(round(float(sim.act.temperature[INDEX[name]]))) for name in LEG_JOINTS}
-            rec = GetUpRecord(index, t0, judge.success, judge.outcomes(), temps)
+            rec = GetUpRecord(index, t0, judge.success, judge.outcomes(), reported_leg_temperatures(sim), start_temps)
             out.append(rec)
             if progress is not None:
                 progress(rec)
@@ -121,3 +132,98 @@ def summary(records: list[GetUpRecord]) -> dict:
             "ankle_C": {"first": float(ankles[0]), "last": float(ankles[-1])} if n else None,
             "knee_rise_per_getup_K": round(float((knees[-1] - knees[0]) / max(1, n - 1)), 2) if n else None,
             "ankle_rise_per_getup_K": round(float((ankles[-1] - ankles[0]) / max(1, n - 1)), 2) if n else None}
+
+
+HOT_JOINTS = ("LKneePitch", "RKneePitch", "LAnklePitch", "RAnklePitch")
+# bands of the hottest knee or ankle pitch at a get-up's start [C]: the firmware derates from 70 C
+# (stiffness 0.7 at 90, 0.5 at 110, 0 at 120: services/sim/thermal.py); the thesis's demo ran
+# "over 100 C most of the time"
+BANDS_C = (70, 90, 100, 105, 110)
+
+
+def band_name(t: float) -> str:
+    """The band a temperature falls in, e.g. '<70', '90-100', '>=110'."""
+    if t < BANDS_C[0]:
+        return f"<{BANDS_C[0]}"
+    for lo, hi in zip(BANDS_C, BANDS_C[1:]):
+        if t < hi:
+            return f"{lo}-{hi}"
+    return f">={BANDS_C[-1]}"
+
+
+def by_band(records: list[GetUpRecord]) -> dict:
+    """Get-ups, first attempts and attempts that stood, per band of the legs' heat at the start."""
+    from .evaluate import wilson
+
+    names = [band_name(BANDS_C[0] - 1)] + [band_name(t) for t in BANDS_C]
+    out = {n: {"getups": 0, "first_attempts_stood": 0, "attempts": 0, "attempts_stood": 0} for n in names}
+    for r in records:
+        b = out[band_name(max(r.start_temperatures[j] for j in HOT_JOINTS))]
+        b["getups"] += 1
+        b["first_attempts_stood"] += bool(r.attempts) and r.attempts[0]["outcome"] == "stood"
+        b["attempts"] += len(r.attempts)
+        b["attempts_stood"] += sum(a["outcome"] == "stood" for a in r.attempts)
+    for b in out.values():
+        b["per_attempt_rate"] = round(b["attempts_stood"] / b["attempts"], 4) if b["attempts"] else None
+        b["per_attempt_ci95"] = wilson(b["attempts_stood"], b["attempts"])
+    return out
+
+
+def _one_robot(job: tuple) -> list[GetUpRecord]:
+    getups, kwargs = job
+    return play(getups, **kwargs)
+
+
+def campaign(robots: int, getups: int, seed: int = 0, workers: int = 1, progress=None, **kwargs) -> dict:
+    """`play` on `robots` robots (seeds seed..seed+robots-1), pooled per attempt and by heat band.
+
+    `progress(seed, records)` is called as each robot finishes. Each robot is its own process run,
+    so the result does not depend on `workers`."""
+    import multiprocessing as mp
+
+    from .evaluate import wilson
+
+    jobs = [(getups, dict(kwargs, seed=seed + i)) for i in range(robots)]
+    if workers <= 1:
+        per_robot = _collect(map(_one_robot, jobs), seed, progress)
+    else:
+        with mp.get_context("spawn").Pool(workers) as pool:
+            per_robot = _collect(pool.imap(_one_robot, jobs), seed, progress)
+    pooled = [r for recs in per_robot for r in recs]
+    attempts = [a for r in pooled for a in r.attempts]
+    stood = sum(a["outcome"] == "stood" for a in attempts)
+    hot = [max(r.start_temperatures[j] for j in HOT_JOINTS) for r in pooled]
+    return {"robots": robots, "getups_per_robot": getups, "seed": seed,
+            "getups": len(pooled), "stood": sum(r.stood for r in pooled),
+            "first_attempts_stood": sum(bool(r.attempts) and r.attempts[0]["outcome"] == "stood" for r in pooled),
+            "attempts": len(attempts), "attempts_stood": stood,
+            "per_attempt_rate": round(stood / len(attempts), 4) if attempts else None,
+            "per_attempt_ci95": wilson(stood, len(attempts)),
+            "share_of_getups_started_over_70C": round(sum(t >= 70 for t in hot) / len(hot), 3) if hot else None,
+            "share_of_getups_started_over_100C": round(sum(t >= 100 for t in hot) / len(hot), 3) if hot else None,
+            "by_band": by_band(pooled),
+            "per_robot": {str(seed + i): summary(recs) for i, recs in enumerate(per_robot)}}
+
+
+def _collect(results, seed: int, progress) -> list[list[GetUpRecord]]:
+    out = []
+    for i, recs in enumerate(results):
+        out.append(recs)
+        if progress is not None:
+            progress(seed + i, recs)
+    return out
+
+
+def format_campaign(out: dict) -> str:
+    """The campaign as a markdown table by heat band, with the pooled figures above it."""
+    lines = [f"{out['robots']} robots x {out['getups_per_robot']} get-ups from seed {out['seed']}: stood "
+             f"{out['stood']}/{out['getups']}, first attempts {out['first_attempts_stood']}/{out['getups']}, per attempt "
+             f"{out['attempts_stood']}/{out['attempts']} ({out['per_attempt_rate']}, {out['per_attempt_ci95']}); "
+             f"get-ups begun at 70 C or more {out['share_of_getups_started_over_70C']}, at 100 C or more "
+             f"{out['share_of_getups_started_over_100C']}",
+             "", "| hottest knee / ankle pitch at the fall [C] | get-ups | first attempts stood | per attempt |",
+             "|---|---|---|---|"]
+    for name, b in out["by_band"].items():
+        rate = f"{b['attempts_stood']}/{b['attempts']} ({b['per_attempt_rate']}, {b['per_attempt_ci95']})" if b["attempts"] else "-"
+        lines.append(f"| {name} | {b['getups']} | {b['first_attempts_stood']} | {rate} |")
+    return "\n".join(lines) + "\n"

@@ -18,6 +18,8 @@ CLI = [sys.executable, "-m", "services.cli"]
     (["play", "--scenario", "standing"], "choose a lying or falling scenario"),
     (["play", "--randomize", "worn"], "unknown randomization profile 'worn'"),
     (["play", "--walk-seconds", "-1"], "--walk-seconds -1: must be within"),
+    (["play", "--robots", "0"], "--robots 0: must be 1..1000"),
+    (["play", "--robots", "3", "--workers", "0"], "--workers 0: must be at least 1"),
     (["table", "--preset", "everything"], "--preset 'everything': choose from calibration, methods, numerics"),
 ])
 def test_bad_input_one_line_exit_2(argv, needle):
