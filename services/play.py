@@ -22,7 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from getup_core.joints import INDEX
-from getup_core.judging import Judge, JudgeConfig
+from getup_core.failures import Record, classify
+from getup_core.judging import Judge, JudgeConfig, in_attempt
 from getup_core.messages import FRAME_SECONDS, JointRequest
 
 from .runner import load_engine
@@ -94,12 +95,22 @@ def play(getups: int, seed: int = 0, profile: str = "none", scenario: str = "bac
             t0 = sim.time
             start_temps = reported_leg_temperatures(sim)
             judge = Judge(JudgeConfig(), start=begin)
+            records: list[Record] = []
+            times: list[float] = []
             while not judge.done and sim.time - t0 < MAX_GETUP_S:
                 req, status = engine.step(frame)
                 frame = sim.step(req)
                 gt = sim.ground_truth(with_com=False)
                 judge.step(gt, status)
+                records.append(Record(gt.torso_pitch, gt.torso_roll, float(gt.torso_position[2]),
+                                      frozenset(gt.contact_links), frame.q, req.angles, req.stiffness,
+                                      status.motion, status.keyframe_name))
+                times.append(gt.time)
             judge.finish()
+            outcomes = judge.outcomes()
+            for a in outcomes:  # the failure mode from the attempt's frames, as in a campaign (runner)
+                if a["outcome"] != "stood":
+                    a["failure_class"] = classify([r for r, t in zip(records, times) if in_attempt(t, a)], a["outcome"])
             if not judge.success:
                 S.stand_in_place(sim)  # what a referee does with a robot that could not get up
             # stand for stand_s, then the next fall
@@ -108,7 +119,7 @@ def play(getups: int, seed: int = 0, profile: str = "none", scenario: str = "bac
                 frame = sim.step(req)
             if walk_s > 0:
                 walk_heat(sim, walk_s)
-            rec = GetUpRecord(index, t0, judge.success, judge.outcomes(), reported_leg_temperatures(sim), start_temps)
+            rec = GetUpRecord(index, t0, judge.success, outcomes, reported_leg_temperatures(sim), start_temps)
             out.append(rec)
             if progress is not None:
                 progress(rec)
@@ -202,7 +213,8 @@ def campaign(robots: int, getups: int, seed: int = 0, workers: int = 1, progress
             "share_of_getups_started_over_70C": round(sum(t >= 70 for t in hot) / len(hot), 3) if hot else None,
             "share_of_getups_started_over_100C": round(sum(t >= 100 for t in hot) / len(hot), 3) if hot else None,
             "by_band": by_band(pooled),
-            "per_robot": {str(seed + i): summary(recs) for i, recs in enumerate(per_robot)}}
+            "per_robot": {str(seed + i): {"summary": summary(recs), "getups": [r.to_dict() for r in recs]}
+                          for i, recs in enumerate(per_robot)}}
 
 
 def _collect(results, seed: int, progress) -> list[list[GetUpRecord]]:

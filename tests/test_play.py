@@ -40,6 +40,7 @@ def test_play_heats_the_legs_between_get_ups_and_judges_each_by_ground_truth():
     assert second >= first + 15  # a quarter of an hour of walking-like load in between
     assert all(a["outcome"] in ("stood", "aborted", "fell", "fell_after_standing", "timeout")
                for r in recs for a in r.attempts)
+    assert all(("failure_class" in a) == (a["outcome"] != "stood") for r in recs for a in r.attempts)
 
 
 def test_campaign_pools_the_robots_and_does_not_depend_on_workers():
@@ -47,5 +48,5 @@ def test_campaign_pools_the_robots_and_does_not_depend_on_workers():
     two = P.campaign(2, 1, seed=3, workers=2, profile="lab")
     assert one == two
     assert one["getups"] == 2 and set(one["per_robot"]) == {"3", "4"}
-    assert one["attempts"] == sum(r["attempts"] for r in one["per_robot"].values())
+    assert one["attempts"] == sum(r["summary"]["attempts"] for r in one["per_robot"].values())
     assert one["attempts"] == sum(b["attempts"] for b in one["by_band"].values())
