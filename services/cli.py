@@ -118,10 +118,10 @@ def _spec(args):
     return spec
 
 
-def _write_json(path: str | None, data: dict) -> None:
+def _write_json(path: str | None, data: dict, indent: int | None = 2) -> None:
     if path:
         Path(path).parent.mkdir(parents=True, exist_ok=True)
-        Path(path).write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+        Path(path).write_text(json.dumps(data, indent=indent) + "\n", encoding="utf-8")
 
 
 # ---------------------------------------------------------------------------------- commands
@@ -454,7 +454,7 @@ def _play_campaign(args, P) -> int:
     out = P.campaign(args.robots, args.getups, seed=args.seed, workers=args.workers, progress=show,
                      profile=args.randomize, scenario=args.scenario, stand_s=args.stand_seconds, walk_s=args.walk_seconds)
     print(P.format_campaign(out), end="")
-    _write_json(args.json, out)
+    _write_json(args.json, out, indent=None)  # every get-up of every robot: compact
     return 0
 
 

@@ -56,6 +56,11 @@ class GetUpRecord:
                 "attempts": self.attempts, "temperatures_C": self.temperatures,
                 "start_temperatures_C": self.start_temperatures}
 
+    @classmethod
+    def from_dict(cls, d: dict) -> "GetUpRecord":
+        """A record back from a `play` JSON (to re-pool a campaign)."""
+        return cls(d["index"], d["start_s"], d["stood"], d["attempts"], d["temperatures_C"], d["start_temperatures_C"])
+
 
 def reported_leg_temperatures(sim) -> dict[str, int]:
     """The leg joints' temperatures as the firmware reports them (whole degrees)."""
@@ -148,8 +153,8 @@ def summary(records: list[GetUpRecord]) -> dict:
 HOT_JOINTS = ("LKneePitch", "RKneePitch", "LAnklePitch", "RAnklePitch")
 # bands of the hottest knee or ankle pitch at a get-up's start [C]: the firmware derates from 70 C
 # (stiffness 0.7 at 90, 0.5 at 110, 0 at 120: services/sim/thermal.py); the thesis's demo ran
-# "over 100 C most of the time"
-BANDS_C = (70, 90, 100, 105, 110)
+# "over 100 C most of the time"; at 114 C it allows 0.3
+BANDS_C = (70, 90, 100, 110, 114)
 
 
 def band_name(t: float) -> str:

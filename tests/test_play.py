@@ -15,22 +15,24 @@ def test_band_edges():
     assert P.band_name(69) == "<70"
     assert P.band_name(70) == "70-90"
     assert P.band_name(99) == "90-100"
-    assert P.band_name(100) == "100-105"
-    assert P.band_name(109) == "105-110"
-    assert P.band_name(110) == ">=110"
+    assert P.band_name(100) == "100-110"
+    assert P.band_name(110) == "110-114"
+    assert P.band_name(113) == "110-114"
+    assert P.band_name(114) == ">=114"
 
 
 def test_by_band_counts_every_attempt_in_the_band_of_the_start_heat():
-    recs = [_rec(1, 50, ["stood"]), _rec(2, 112, ["aborted", "stood"]), _rec(3, 115, ["fell", "aborted", "stood"]),
+    recs = [_rec(1, 50, ["stood"]), _rec(2, 114, ["aborted", "stood"]), _rec(3, 116, ["fell", "aborted", "stood"]),
             _rec(4, 95, ["timeout"])]
     bands = P.by_band(recs)
     assert bands["<70"] == {"getups": 1, "first_attempts_stood": 1, "attempts": 1, "attempts_stood": 1,
                             "per_attempt_rate": 1.0, "per_attempt_ci95": bands["<70"]["per_attempt_ci95"]}
-    hot = bands[">=110"]
+    hot = bands[">=114"]
     assert (hot["getups"], hot["first_attempts_stood"], hot["attempts"], hot["attempts_stood"]) == (2, 0, 5, 2)
     assert hot["per_attempt_rate"] == 0.4
     assert bands["90-100"]["per_attempt_rate"] == 0.0
-    assert bands["100-105"]["attempts"] == 0 and bands["100-105"]["per_attempt_rate"] is None
+    assert bands["100-110"]["attempts"] == 0 and bands["100-110"]["per_attempt_rate"] is None
+    assert [P.GetUpRecord.from_dict(r.to_dict()) for r in recs] == recs
 
 
 def test_play_heats_the_legs_between_get_ups_and_judges_each_by_ground_truth():
