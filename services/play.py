@@ -158,7 +158,7 @@ BANDS_C = (70, 90, 100, 110, 114)
 
 
 def band_name(t: float) -> str:
-    """The band a temperature falls in, e.g. '<70', '90-100', '>=110'."""
+    """The band a temperature falls in, e.g. '<70', '90-100', '>=114'."""
     if t < BANDS_C[0]:
         return f"<{BANDS_C[0]}"
     for lo, hi in zip(BANDS_C, BANDS_C[1:]):
@@ -193,11 +193,13 @@ def _one_robot(job: tuple) -> list[GetUpRecord]:
 def campaign(robots: int, getups: int, seed: int = 0, workers: int = 1, progress=None, **kwargs) -> dict:
     """`play` on `robots` robots (seeds seed..seed+robots-1), pooled per attempt and by heat band.
 
-    `progress(seed, records)` is called as each robot finishes. Each robot is its own process run,
-    so the result does not depend on `workers`."""
+    `progress(seed, records)` is called as each robot finishes. Each robot is played from a fresh
+    engine and simulator, so the result does not depend on `workers`. `provenance` holds the
+    trial code's fingerprint and the play settings, as a campaign's does."""
     import multiprocessing as mp
 
     from .evaluate import wilson
+    from .provenance import fingerprint
 
     jobs = [(getups, dict(kwargs, seed=seed + i)) for i in range(robots)]
     if workers <= 1:
@@ -210,6 +212,7 @@ def campaign(robots: int, getups: int, seed: int = 0, workers: int = 1, progress
     stood = sum(a["outcome"] == "stood" for a in attempts)
     hot = [max(r.start_temperatures[j] for j in HOT_JOINTS) for r in pooled]
     return {"robots": robots, "getups_per_robot": getups, "seed": seed,
+            "provenance": {"code": fingerprint(), "play": dict(kwargs, robots=robots, getups=getups, seed=seed)},
             "getups": len(pooled), "stood": sum(r.stood for r in pooled),
             "first_attempts_stood": sum(bool(r.attempts) and r.attempts[0]["outcome"] == "stood" for r in pooled),
             "attempts": len(attempts), "attempts_stood": stood,
