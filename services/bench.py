@@ -42,7 +42,7 @@ def host() -> dict:
             model = next((ln.split(":", 1)[1].strip() for ln in f if ln.startswith("model name")), model)
     except OSError:
         pass
-    return {"cpu": model, "cpus": os.cpu_count(), "python": platform.python_version()}
+    return {"cpu": model, "cpus": os.cpu_count(), "machine": platform.machine(), "python": platform.python_version()}
 
 
 def reference_loop_ms() -> float:
@@ -180,8 +180,7 @@ def bench_sim(seconds: float = 6.0, repeats: int = 5, solver: tuple[int, int] | 
     ref_before = reference_loop_ms()
     out = {"benchmark": "sim", "runs_per_workload": repeats, "simulated_seconds_per_run": seconds,
            "pinned_core": core, "physics_step_s": SIM.PHYSICS_STEP, "solver_iterations": iterations, "solver_inner_iterations": inner,
-           "target_real_time_factor": 15.0, "python": platform.python_version(), "machine": platform.machine(),
-           "host": host()}
+           "target_real_time_factor": 15.0, "host": host()}
     for name, fn, scenarios in (("getup", _getup_lockstep, ("back", "front")), ("lying_held", _lying_held, ("fall-front",))):
         sim_rtf, loop_rtf, ms = [], [], []
         for r in range(repeats):

@@ -14,7 +14,6 @@ them and how many of the listed late frames fell in or just after one.
 """
 from __future__ import annotations
 
-import os
 import tempfile
 import time
 from pathlib import Path
@@ -63,7 +62,7 @@ def run(robots: int, seconds: float, seed: int = 0) -> dict:
     for v in (loop.get("per_robot") or {}).values():
         v["first_late"] = [x[:3] for x in (v.get("first_late") or [])[:20]]
     return {"benchmark": "loop", "robots": robots, "seconds": seconds, "wall_s": round(wall, 1),
-            "cpus": os.cpu_count(), "host": host(), "frames": frames, "latency_ms": loop.get("latency_ms"),
+            "host": host(), "frames": frames, "latency_ms": loop.get("latency_ms"),
             "late_frames": loop.get("late_frames"), "missed_requests": loop.get("missed_requests"),
             "late_share": loop.get("late_share"), "lost_frames": loop.get("lost_frames"),
             "lost_share": loop.get("lost_share"),

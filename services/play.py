@@ -157,6 +157,11 @@ HOT_JOINTS = ("LKneePitch", "RKneePitch", "LAnklePitch", "RAnklePitch")
 BANDS_C = (70, 90, 100, 110, 114)
 
 
+def hottest(r: GetUpRecord) -> int:
+    """The hottest knee or ankle pitch when the get-up's fall began: what decides its band."""
+    return max(r.start_temperatures[j] for j in HOT_JOINTS)
+
+
 def band_name(t: float) -> str:
     """The band a temperature falls in, e.g. '<70', '90-100', '>=114'."""
     if t < BANDS_C[0]:
@@ -174,7 +179,7 @@ def by_band(records: list[GetUpRecord]) -> dict:
     names = [band_name(BANDS_C[0] - 1)] + [band_name(t) for t in BANDS_C]
     out = {n: {"getups": 0, "first_attempts_stood": 0, "attempts": 0, "attempts_stood": 0} for n in names}
     for r in records:
-        b = out[band_name(max(r.start_temperatures[j] for j in HOT_JOINTS))]
+        b = out[band_name(hottest(r))]
         b["getups"] += 1
         b["first_attempts_stood"] += bool(r.attempts) and r.attempts[0]["outcome"] == "stood"
         b["attempts"] += len(r.attempts)
@@ -208,19 +213,19 @@ def campaign(robots: int, getups: int, seed: int = 0, workers: int = 1, progress
         with mp.get_context("spawn").Pool(workers) as pool:
             per_robot = _collect(pool.imap(_one_robot, jobs), seed, progress)
     pooled = [r for recs in per_robot for r in recs]
-    attempts = [a for r in pooled for a in r.attempts]
-    stood = sum(a["outcome"] == "stood" for a in attempts)
-    hot = [max(r.start_temperatures[j] for j in HOT_JOINTS) for r in pooled]
+    bands = by_band(pooled)
+    total = {k: sum(b[k] for b in bands.values()) for k in ("getups", "first_attempts_stood", "attempts", "attempts_stood")}
+    hot = [hottest(r) for r in pooled]
     return {"robots": robots, "getups_per_robot": getups, "seed": seed,
             "provenance": {"code": fingerprint(), "play": dict(kwargs, robots=robots, getups=getups, seed=seed)},
-            "getups": len(pooled), "stood": sum(r.stood for r in pooled),
-            "first_attempts_stood": sum(bool(r.attempts) and r.attempts[0]["outcome"] == "stood" for r in pooled),
-            "attempts": len(attempts), "attempts_stood": stood,
-            "per_attempt_rate": round(stood / len(attempts), 4) if attempts else None,
-            "per_attempt_ci95": wilson(stood, len(attempts)),
+            "getups": total["getups"], "stood": sum(r.stood for r in pooled),
+            "first_attempts_stood": total["first_attempts_stood"],
+            "attempts": total["attempts"], "attempts_stood": total["attempts_stood"],
+            "per_attempt_rate": round(total["attempts_stood"] / total["attempts"], 4) if total["attempts"] else None,
+            "per_attempt_ci95": wilson(total["attempts_stood"], total["attempts"]),
             "share_of_getups_started_over_70C": round(sum(t >= 70 for t in hot) / len(hot), 3) if hot else None,
             "share_of_getups_started_over_100C": round(sum(t >= 100 for t in hot) / len(hot), 3) if hot else None,
-            "by_band": by_band(pooled),
+            "by_band": bands,
             "per_robot": {str(seed + i): {"summary": summary(recs), "getups": [r.to_dict() for r in recs]}
                           for i, recs in enumerate(per_robot)}}
 

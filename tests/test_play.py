@@ -38,7 +38,7 @@ def test_by_band_counts_every_attempt_in_the_band_of_the_start_heat():
 def test_play_heats_the_legs_between_get_ups_and_judges_each_by_ground_truth():
     recs = P.play(2, seed=1, profile="none", walk_s=900.0)
     assert [len(r.attempts) >= 1 for r in recs] == [True, True]
-    first, second = (max(r.start_temperatures[j] for j in P.HOT_JOINTS) for r in recs)
+    first, second = (P.hottest(r) for r in recs)
     assert second >= first + 15  # a quarter of an hour of walking-like load in between
     assert all(a["outcome"] in ("stood", "aborted", "fell", "fell_after_standing", "timeout")
                for r in recs for a in r.attempts)
