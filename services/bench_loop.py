@@ -40,7 +40,7 @@ def _explained(late: list, gaps: list, before: float = 0.02, after: float = 0.1)
     return sum(1 for x in late if any(a - before <= x[3] <= b + after for a, b in gaps))
 
 
-def run(robots: int, seconds: float, seed: int = 0) -> dict:
+def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1) -> dict:
     import json
     import subprocess
     import sys
@@ -50,7 +50,7 @@ def run(robots: int, seconds: float, seed: int = 0) -> dict:
     ref = reference_loop_ms()
     with tempfile.TemporaryDirectory(prefix="nao-bench-loop-") as d:
         system = up.build(robots, Path(d), falls="random", monitor=False, record=False, supervisor=False,
-                          truth_detail=False, seed=seed)
+                          truth_detail=False, seed=seed, sim_processes=sim_processes)
         canary = subprocess.Popen([sys.executable, "-c", CANARY, str(seconds + 5.0)], stdout=subprocess.PIPE, text=True)
         t0 = time.monotonic()
         summary = up.run(system, seconds + 3.0, quiet=True)  # about 3 s of start-up before frames flow
@@ -61,7 +61,7 @@ def run(robots: int, seconds: float, seed: int = 0) -> dict:
     late = [x for v in (loop.get("per_robot") or {}).values() for x in (v.get("first_late") or [])]
     for v in (loop.get("per_robot") or {}).values():
         v["first_late"] = [x[:3] for x in (v.get("first_late") or [])[:20]]
-    return {"benchmark": "loop", "robots": robots, "seconds": seconds, "wall_s": round(wall, 1),
+    return {"benchmark": "loop", "robots": robots, "sim_processes": sim_processes, "seconds": seconds, "wall_s": round(wall, 1),
             "host": host(), "frames": frames, "latency_ms": loop.get("latency_ms"),
             "late_frames": loop.get("late_frames"), "missed_requests": loop.get("missed_requests"),
             "late_share": loop.get("late_share"), "lost_frames": loop.get("lost_frames"),

@@ -397,7 +397,8 @@ def cmd_bench(args) -> int:
             raise UsageError(f"--robots {args.robots}: choose 1..64")
         if not 1 <= args.seconds <= 3600:
             raise UsageError(f"--seconds {args.seconds:g}: real-time seconds must be in [1, 3600]")
-        out = bench_loop.run(args.robots, args.seconds)
+        _sim_processes_ok(args)
+        out = bench_loop.run(args.robots, args.seconds, sim_processes=args.sim_processes)
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
     print(json.dumps(out, indent=2))
@@ -464,6 +465,12 @@ def cmd_demo(args) -> int:
     return demo.main(args)
 
 
+def _sim_processes_ok(args) -> None:
+    k = getattr(args, "sim_processes", 1)
+    if not 1 <= k <= args.robots:
+        raise UsageError(f"--sim-processes {k}: choose 1..{args.robots} (at most one per robot)")
+
+
 def _system_args(args):
     from getup_core import rules as R
     from services.sim.scenarios import SCENARIOS
@@ -474,6 +481,7 @@ def _system_args(args):
         raise UsageError(f"--scenario {args.scenario!r}: choose from {', '.join(SCENARIOS)}")
     if args.falls not in ("none", "random"):
         raise UsageError(f"--falls {args.falls!r}: choose none or random")
+    _sim_processes_ok(args)
     if args.duration is not None and not 1 <= args.duration <= 24 * 3600:
         raise UsageError(f"--duration {args.duration:g}: seconds in [1, 86400]")
     try:
@@ -492,7 +500,7 @@ def cmd_up(args) -> int:
     system = up.build(args.robots, Path(args.out), port=args.port, scenario=args.scenario, falls=args.falls,
                       rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
                       monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
-                      prefix=args.prefix)
+                      prefix=args.prefix, sim_processes=args.sim_processes)
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
@@ -615,6 +623,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("what", choices=["sim", "physics", "controller", "servo", "thermal", "kinematics", "loop"])
     p.add_argument("--seconds", type=float, default=6.0, help="simulated seconds per run (sim); wall seconds (loop)")
     p.add_argument("--robots", type=int, default=1, help="(loop) robots in the simulator service")
+    p.add_argument("--sim-processes", type=int, default=1, metavar="K",
+                   help="(loop) split the robots over K simulator processes (default 1: one process for all)")
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
     p.add_argument("--json", default=None, metavar="FILE")
     p.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]", help="(sim) other solver settings")
@@ -655,6 +665,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-monitor", action="store_true", help="no terminal table")
     p.add_argument("--no-record", action="store_true", help="no MCAP recording")
     p.add_argument("--foxglove-port", type=int, default=None, help="serve the live topics to Foxglove on this port")
+    p.add_argument("--sim-processes", type=int, default=1, metavar="K",
+                   help="split the robots over K simulator processes (default 1: one process for all)")
     p.set_defaults(fn=cmd_up)
 
     p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")

@@ -117,14 +117,15 @@ def _count_loss(r: _Robot, kind: str, t0: float | None = None) -> None:
 class SimulatorService:
     def __init__(self, session, robots: dict[str, TrialSpec], keys: Keys = Keys(), mode: str = "realtime",
                  falls_schedule: FallSchedule = FallSchedule(), seed: int = 0, lockstep_timeout: float = 2.0,
-                 start_timeout: float = 30.0, truth_detail: bool = False) -> None:
+                 start_timeout: float = 30.0, truth_detail: bool = False, shard: tuple[int, int] = (0, 1)) -> None:
         if mode not in ("realtime", "lockstep"):
             raise ValueError(f"--mode {mode!r}: choose realtime or lockstep")
         self.session = session
         self.keys = keys
         self.mode = mode
         self.falls = falls_schedule
-        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 7]))
+        # one process keeps its historic stream; each shard of several draws its own falls
+        self.rng = np.random.default_rng(np.random.SeedSequence([seed, 7] if shard[1] == 1 else [seed, 7, *shard]))
         self.lockstep_timeout = lockstep_timeout
         self.start_timeout = start_timeout
         self.truth_detail = truth_detail
@@ -418,11 +419,26 @@ def _check_cmd(d: dict) -> dict:
     return out
 
 
-def robot_specs(n: int, scenario: str | None, profile: str, seed: int, names: list[str] | None = None) -> dict:
-    """r1..rN; without a scenario the robots start lying, front and back in turn."""
+def robot_specs(n: int, scenario: str | None, profile: str, seed: int, names: list[str] | None = None,
+                shard: tuple[int, int] = (0, 1)) -> dict:
+    """r1..rN; without a scenario the robots start lying, front and back in turn. A shard (i, k)
+    keeps the robots whose index is i modulo k, each with the spec it has unsharded, so that k
+    simulator processes together run the same robots as one."""
     names = names or [f"r{i + 1}" for i in range(n)]
+    i_shard, k = shard
     return {name: TrialSpec(scenario=scenario or ("front" if i % 2 == 0 else "back"), seed=seed + i, profile=profile)
-            for i, name in enumerate(names)}
+            for i, name in enumerate(names) if i % k == i_shard}
+
+
+def parse_shard(text: str, robots: int) -> tuple[int, int]:
+    """"I/K" (0 <= I < K <= robots): this process simulates every K-th robot from the I-th."""
+    try:
+        i, k = (int(x) for x in text.split("/"))
+    except ValueError:
+        raise ValueError(f"--shard {text!r}: expected I/K, e.g. 0/2") from None
+    if not (k >= 1 and 0 <= i < k and k <= robots):
+        raise ValueError(f"--shard {text!r}: need 0 <= I < K <= --robots ({robots})")
+    return i, k
 
 
 def main(argv=None) -> int:
@@ -438,12 +454,15 @@ def main(argv=None) -> int:
     ap.add_argument("--truth-detail", action="store_true", help="add the true CoM_foot to the truth (figure 6.1)")
     ap.add_argument("--lockstep-timeout", type=float, default=2.0)
     ap.add_argument("--stats", metavar="FILE", help="write the counters and latencies here at exit")
+    ap.add_argument("--shard", default="0/1", metavar="I/K",
+                    help="simulate only robots I, I+K, I+2K, ... of --robots (K processes share the robots)")
     args = ap.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     try:
         if not 1 <= args.robots <= 64:
             raise ValueError(f"--robots {args.robots}: choose 1..64")
-        specs = robot_specs(args.robots, args.scenario, args.profile, args.seed)
+        shard = parse_shard(args.shard, args.robots)
+        specs = robot_specs(args.robots, args.scenario, args.profile, args.seed, shard=shard)
         for s in specs.values():
             s.validate()
         fs = FallSchedule.parse(args.falls)
@@ -452,7 +471,7 @@ def main(argv=None) -> int:
         print(f"sim-service: {e}", file=sys.stderr)
         return 2
     svc = SimulatorService(session, specs, Keys(args.prefix), args.mode, fs, args.seed, args.lockstep_timeout,
-                           truth_detail=args.truth_detail)
+                           truth_detail=args.truth_detail, shard=shard)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: svc.stop.set())
     try:
@@ -460,6 +479,8 @@ def main(argv=None) -> int:
     finally:
         session.close()
     if args.stats:
+        # the raw latencies too (file only, not the queryable): the shards' figures pool exactly
+        stats["latency_samples_ms"] = [round(x, 3) for r in svc.robots.values() for x in r.latencies_ms]
         with open(args.stats, "w") as f:
             json.dump(stats, f, indent=1)
     return 0

@@ -128,7 +128,8 @@ class System:
         """Stop the simulator first (no more frames), then the supervisor and the monitor (so that a
         controller's shutdown is not reported as a lost controller), the controllers, the router last."""
         self.stopping = True
-        order = sorted(self.services, key=lambda s: {"sim": 0, "router": 9}.get(s.name, 2 if s.name.startswith("ctl") else 1))
+        order = sorted(self.services, key=lambda s: 0 if s.name == "sim" or s.name.startswith("sim-")
+                       else 9 if s.name == "router" else 2 if s.name.startswith("ctl") else 1)
         for s in order:
             s.stop()
             s.close()
@@ -137,16 +138,22 @@ class System:
 def build(robots: int, out: Path, port: int | None = None, scenario: str | None = None, falls: str = "random",
           rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
           monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
-          controllers: bool = True, prefix: str = "", truth_detail: bool = True) -> System:
+          controllers: bool = True, prefix: str = "", truth_detail: bool = True, sim_processes: int = 1) -> System:
+    """The services of `robots` robots. `sim_processes` > 1 splits the robots over that many
+    simulator processes (robot i in process i mod K), each stepping its own robots' worlds: the
+    physics of different processes then runs on different cores, which one process with the GIL
+    cannot do."""
+    if not 1 <= sim_processes <= robots:
+        raise ValueError(f"--sim-processes {sim_processes}: choose 1..{robots} (at most one per robot)")
     system = System(port or default_port(), out, prefix)
     system.add("router", "services.bus.router", ["--listen", system.endpoint], bus=False)
-    sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile,
-                "--stats", str(out / "sim_stats.json")]
+    sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile]
     if scenario:
         sim_args += ["--scenario", scenario]
     if truth_detail:
         sim_args.append("--truth-detail")
-    system.add("sim", "services.simulator_service", sim_args)
+    for name, shard in _sim_names(sim_processes):
+        system.add(name, "services.simulator_service", sim_args + ["--shard", shard, "--stats", str(out / f"{name}_stats.json")])
     if controllers:
         for i in range(robots):
             r = f"r{i + 1}"
@@ -163,6 +170,34 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
     return system
 
 
+def _sim_names(k: int) -> list[tuple[str, str]]:
+    """(service name, shard) of k simulator processes: "sim" alone, else sim-1..sim-k."""
+    return [("sim", "0/1")] if k == 1 else [(f"sim-{i + 1}", f"{i}/{k}") for i in range(k)]
+
+
+def merge_sim_stats(parts: list[dict]) -> dict:
+    """One simulator's counters from those of several processes: counts add, the per-robot entries
+    join, and the latency percentiles are taken again over every process's raw samples."""
+    from .simulator_service import _pct
+
+    if len(parts) == 1 and "latency_samples_ms" not in parts[0]:
+        return parts[0]
+    out = {"mode": next((p.get("mode") for p in parts if p.get("mode")), None), "robots": {},
+           "sim_processes": len(parts), "drops": {"dropped": 0}}
+    for key in ("frames", "late_frames", "missed_requests", "lost_frames"):
+        out[key] = sum(p.get(key) or 0 for p in parts)
+    samples = []
+    for p in parts:
+        out["robots"].update(p.get("robots") or {})
+        out["drops"]["dropped"] += (p.get("drops") or {}).get("dropped") or 0
+        samples += p.get("latency_samples_ms") or []
+    frames = out["frames"]
+    out["late_share"] = round((out["late_frames"] + out["missed_requests"]) / frames, 6) if frames else None
+    out["lost_share"] = round(out["lost_frames"] / frames, 6) if frames else None
+    out["latency_ms"] = _pct(samples)
+    return out
+
+
 def summarize(system: System, seconds: float) -> dict:
     out = system.out
 
@@ -170,7 +205,9 @@ def summarize(system: System, seconds: float) -> dict:
         p = out / name
         return json.loads(p.read_text()) if p.exists() else None
 
-    sim = load("sim_stats.json") or {}
+    parts = [load(f"{s.name}_stats.json") for s in system.services if s.name == "sim" or s.name.startswith("sim-")]
+    parts = [p for p in parts if p]
+    sim = merge_sim_stats(parts) if parts else {}
     sup = load("supervisor.json") or {}
     return {
         "seconds": round(seconds, 1),
@@ -180,7 +217,7 @@ def summarize(system: System, seconds: float) -> dict:
         "loop": {"latency_ms": sim.get("latency_ms"), "late_frames": sim.get("late_frames"),
                  "missed_requests": sim.get("missed_requests"), "late_share": sim.get("late_share"),
                  "lost_frames": sim.get("lost_frames"), "lost_share": sim.get("lost_share"),
-                 "frames": sim.get("frames"), "mode": sim.get("mode"),
+                 "frames": sim.get("frames"), "mode": sim.get("mode"), "sim_processes": len(parts) or None,
                  "per_robot": {k: {"latency_ms": v["latency_ms"], "late_frames": v["late_frames"],
                                    "missed_requests": v["missed_requests"], "lost_frames": v.get("lost_frames"),
                                    "pushes": v["pushes"],

@@ -126,6 +126,8 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     (["up", "--rules", "spl1999"], "--rules 'spl1999'"),
     (["up", "--scenario", "upside-down"], "--scenario 'upside-down'"),
     (["up", "--falls", "often"], "--falls 'often'"),
+    (["up", "--robots", "2", "--sim-processes", "3"], "--sim-processes 3: choose 1..2"),
+    (["bench", "loop", "--robots", "2", "--sim-processes", "0"], "--sim-processes 0: choose 1..2"),
     (["plot", "missing.mcap"], "missing.mcap: no such recording"),
     (["bench", "loop", "--robots", "99"], "--robots 99: choose 1..64"),
     (["controller", "--robot", "R 1"], "robot id 'R 1'"),
@@ -134,6 +136,7 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     (["supervisor", "--penalty-s", "-1"], "--penalty-s -1"),
     (["sim-service", "--robots", "0"], "--robots 0: choose 1..64"),
     (["sim-service", "--falls", "often"], "--falls 'often'"),
+    (["sim-service", "--robots", "2", "--shard", "2/2"], "--shard '2/2': need 0 <= I < K <= --robots (2)"),
     (["monitor", "--zenoh", "nowhere.json5"], "--zenoh nowhere.json5"),
     (["router", "--zenoh", "nowhere.json5"], "--zenoh nowhere.json5"),
 ])

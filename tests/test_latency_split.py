@@ -79,3 +79,33 @@ def test_a_frame_both_late_and_unanswered_is_lost_once():
     assert s["late_share"] == 1.0 and s["lost_share"] == 0.75
     assert s["robots"]["r1"]["lost_frames"] == 3
     assert [kind for _, kind, *_ in r.late_at] == ["late", "late", "missed", "missed"]
+
+
+def test_shards_split_the_robots_and_keep_their_specs():
+    from services.simulator_service import parse_shard, robot_specs
+
+    whole = robot_specs(5, None, "lab", 40)
+    parts = [robot_specs(5, None, "lab", 40, shard=(i, 2)) for i in range(2)]
+    assert list(parts[0]) == ["r1", "r3", "r5"] and list(parts[1]) == ["r2", "r4"]
+    assert {**parts[0], **parts[1]} == whole  # the same seed, scenario and profile per robot
+    assert parse_shard("1/3", 5) == (1, 3)
+    for bad in ("2/2", "1", "a/b", "0/6", "-1/2"):
+        try:
+            parse_shard(bad, 5)
+        except ValueError as e:
+            assert bad in str(e)
+        else:
+            raise AssertionError(bad)
+
+
+def test_the_shards_counters_add_and_their_latencies_pool():
+    from services.up import merge_sim_stats
+
+    a = {"mode": "realtime", "frames": 100, "late_frames": 1, "missed_requests": 2, "lost_frames": 2,
+         "robots": {"r1": {}}, "drops": {"dropped": 1}, "latency_samples_ms": [1.0] * 99 + [50.0]}
+    b = {"mode": "realtime", "frames": 100, "late_frames": 0, "missed_requests": 0, "lost_frames": 0,
+         "robots": {"r2": {}}, "drops": {"dropped": 0}, "latency_samples_ms": [2.0] * 100}
+    m = merge_sim_stats([a, b])
+    assert m["frames"] == 200 and m["lost_frames"] == 2 and m["lost_share"] == 0.01
+    assert m["late_share"] == 0.015 and m["drops"]["dropped"] == 1 and set(m["robots"]) == {"r1", "r2"}
+    assert m["latency_ms"]["n"] == 200 and m["latency_ms"]["max"] == 50.0 and m["latency_ms"]["p50"] == 2.0
