@@ -1,9 +1,9 @@
 """`make demo`: the main job on an embedded default.
 
 The distributed system as separate processes on this machine (`nao-getup up`): a Zenoh router, the
-simulator with two NAOs (one lying on its front, one on its back), one controller per robot, the
-supervisor under the current league rules and the monitor, all peers on loopback with multicast
-scouting off. Robots that stood are pushed over again after 5-12 s. After about 60 s it stops,
+simulator with two NAOs (one lying on its front, one on its back; a simulator process for each),
+one controller per robot, the supervisor under the current league rules and the monitor, all
+peers on loopback with multicast scouting off. Robots that stood are pushed over again after 5-12 s. After about 60 s it stops,
 prints every robot's falls, get-ups, successes and times (judged from the simulator's ground
 truth by the supervisor, never by the controllers), the loop latency and late frames, and draws
 figure 6.1 of the first get-up from the MCAP recording.
@@ -19,6 +19,14 @@ from pathlib import Path
 OUT = Path("out/demo")
 
 
+# The simulator service runs any number of robots in one process; the demo starts two of them, one
+# robot each: Bullet holds the GIL while it steps, so one process steps the robots one after the
+# other on one core, and a robot's answer waits while the other robot's physics runs. On this
+# 2-core machine kind that halved the loop latency and cut the lost frames in a slow hour from
+# 23-32 % to 1-4 % (docs/services.md, "Several simulator processes").
+DEMO_SIM_PROCESSES = 2
+
+
 def main(args=None) -> int:
     if args is not None and getattr(args, "in_process", False):
         return in_process()
@@ -27,8 +35,9 @@ def main(args=None) -> int:
     seconds = getattr(args, "seconds", 60.0) if args is not None else 60.0
     print("demo: two simulated NAO V5 (5.3 kg, 25 motors, 30-40 ms joint lag, real torque limits) lie on the")
     print("      floor; simulator, controllers, supervisor (spl2024 rules) and monitor run as separate")
-    print(f"      processes over Zenoh on loopback for {seconds:g} s; robots that stood are pushed over again")
-    system = up.build(2, OUT, falls="random", rules="spl2024", monitor=True, record=True)
+    print(f"      processes over Zenoh on loopback for {seconds:g} s; robots that stood are pushed over again;")
+    print("      one simulator process per robot, so that the two robots' physics can run on two cores")
+    system = up.build(2, OUT, falls="random", rules="spl2024", monitor=True, record=True, sim_processes=DEMO_SIM_PROCESSES)
     summary = up.run(system, seconds)
     (OUT / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     ok = True

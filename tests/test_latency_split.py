@@ -109,3 +109,26 @@ def test_the_shards_counters_add_and_their_latencies_pool():
     assert m["frames"] == 200 and m["lost_frames"] == 2 and m["lost_share"] == 0.01
     assert m["late_share"] == 0.015 and m["drops"]["dropped"] == 1 and set(m["robots"]) == {"r1", "r2"}
     assert m["latency_ms"]["n"] == 200 and m["latency_ms"]["max"] == 50.0 and m["latency_ms"]["p50"] == 2.0
+
+
+def test_the_system_starts_one_simulator_per_shard_and_stops_them_first(tmp_path, monkeypatch):
+    from services import up
+
+    one = up.build(3, tmp_path, port=7999, monitor=False, record=False)
+    assert [s.name for s in one.services if s.name.startswith("sim")] == ["sim"]
+    sys3 = up.build(3, tmp_path, port=7999, monitor=False, record=False, sim_processes=2)
+    sims = [s for s in sys3.services if s.name.startswith("sim")]
+    assert [s.name for s in sims] == ["sim-1", "sim-2"]
+    assert [s.argv[s.argv.index("--shard") + 1] for s in sims] == ["0/2", "1/2"]
+    assert all(s.argv[s.argv.index("--robots") + 1] == "3" for s in sims)
+    assert len({s.argv[s.argv.index("--stats") + 1] for s in sims}) == 2  # each its own counters
+    stopped = []
+    monkeypatch.setattr(up.Service, "stop", lambda self, timeout=8.0: stopped.append(self.name))
+    sys3.stop()
+    assert stopped[:2] == ["sim-1", "sim-2"] and stopped[-1] == "router"  # no frames once the controllers go
+    try:
+        up.build(2, tmp_path, port=7999, sim_processes=3)
+    except ValueError as e:
+        assert "--sim-processes 3" in str(e)
+    else:
+        raise AssertionError("3 simulator processes for 2 robots")
