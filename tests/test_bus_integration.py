@@ -97,6 +97,26 @@ def test_lockstep_over_the_bus_equals_in_process(tmp_path):
         assert np.array_equal(b.torso_quaternion, gt.torso_quaternion)
 
 
+def test_a_robot_in_a_second_simulator_process_is_the_same_robot(tmp_path):
+    """Two simulator processes (--shard 0/2 and 1/2) over two robots, in lockstep: r2 runs in the
+    second process and is bit for bit the robot it is in one process and in-process (back, seed
+    10 + 1)."""
+    frames = 150
+    sims = [(f"sim-{i + 1}", SIM, ["--robots", "2", "--seed", "10", "--mode", "lockstep", "--shard", f"{i}/2"])
+            for i in range(2)]
+    services = sims + [("ctl-r1", CTL, ["--robot", "r1"]), ("ctl-r2", CTL, ["--robot", "r2"])]
+    with system(tmp_path, services) as (s, session):
+        truths = Collector(session, K.truth("r2"), "ground_truth")
+        time.sleep(0.3)
+        start_all(s)
+        assert truths.wait_for(lambda m: m.frame >= frames + 1, 60), "lockstep stalled"
+        bus = {}
+        for _, m in truths.items:
+            bus.setdefault(m.frame, m)
+    for gt in _truths_in_process(TrialSpec(scenario="back", seed=11), frames):
+        assert np.array_equal(bus[gt.frame].torso_position, gt.torso_position), f"frame {gt.frame} differs"
+
+
 def test_bus_proxy_robot_runs_the_same_trial_loop(tmp_path):
     """BusRobot (the Robot protocol over the bus) under the one trial loop equals SimRobot. The
     lockstep timeout is long (30 s): on a loaded machine a request later than the default 2 s
