@@ -126,6 +126,7 @@ class SimulatorService:
         self.falls = falls_schedule
         # one process keeps its historic stream; each shard of several draws its own falls
         self.rng = np.random.default_rng(np.random.SeedSequence([seed, 7] if shard[1] == 1 else [seed, 7, *shard]))
+        self.shard = shard
         self.lockstep_timeout = lockstep_timeout
         self.start_timeout = start_timeout
         self.truth_detail = truth_detail
@@ -307,6 +308,17 @@ class SimulatorService:
                     r.pub_sensors.put(wire.encode("sensor_frame", r.robot.sim.last_frame),
                                       attachment=wire.attachment(r.seq, time.monotonic_ns()))
 
+    def _phase(self, t: float) -> float:
+        """The first tick at or after t in this shard's phase: shard I of K ticks I/K of a frame
+        after the 10 ms grid of the monotonic clock, which every process on the host shares, so
+        that K processes step their physics one after the other instead of all at once (one
+        process: t itself)."""
+        i, k = self.shard
+        if k == 1:
+            return t
+        offset = FRAME_SECONDS * i / k
+        return t + ((offset - t) % FRAME_SECONDS)
+
     def run(self, duration: float | None = None) -> dict:
         self._declare()
         for r in self.robots.values():
@@ -315,7 +327,7 @@ class SimulatorService:
         gc.freeze()  # what exists now is never scanned again: shorter collector pauses in the 100 Hz loop
         t0 = time.monotonic()
         first = True
-        next_tick = t0 + FRAME_SECONDS
+        next_tick = self._phase(t0 + FRAME_SECONDS)
         try:
             while not self.stop.is_set() and (duration is None or time.monotonic() - t0 < duration):
                 self._apply_commands()
@@ -341,7 +353,7 @@ class SimulatorService:
                     self.tick_late += 1
                 next_tick += FRAME_SECONDS
                 if time.monotonic() > next_tick + 0.5:  # far behind (a stall): re-anchor, don't burst
-                    next_tick = time.monotonic() + FRAME_SECONDS
+                    next_tick = self._phase(time.monotonic() + FRAME_SECONDS)
         finally:
             for d in self._decl:
                 try:

@@ -132,3 +132,20 @@ def test_the_system_starts_one_simulator_per_shard_and_stops_them_first(tmp_path
         assert "--sim-processes 3" in str(e)
     else:
         raise AssertionError("3 simulator processes for 2 robots")
+
+
+def test_each_shard_ticks_in_its_own_part_of_the_frame():
+    from services.simulator_service import FRAME_SECONDS
+
+    for k in (2, 3):
+        ticks = []
+        for i in range(k):
+            svc = SimulatorService(None, {}, shard=(i, k))
+            t = svc._phase(1234.5678)
+            assert 1234.5678 <= t < 1234.5678 + FRAME_SECONDS
+            ticks.append(t % FRAME_SECONDS)
+        gaps = sorted(ticks)
+        gaps = [(b - a) for a, b in zip(gaps, gaps[1:] + [gaps[0] + FRAME_SECONDS])]
+        assert np.allclose(gaps, FRAME_SECONDS / k, atol=1e-6)  # evenly spread over the frame
+    one = SimulatorService(None, {})
+    assert one._phase(1234.5678) == 1234.5678  # one process keeps its own clock
