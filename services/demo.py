@@ -1,12 +1,12 @@
 """`make demo`: the main job on an embedded default.
 
-The distributed system as separate processes on this machine (`nao-getup up`): a Zenoh router, the
-simulator with two NAOs (one lying on its front, one on its back; a simulator process for each),
-one controller per robot, the supervisor under the current league rules and the monitor, all
-peers on loopback with multicast scouting off. Robots that stood are pushed over again after 5-12 s. After about 60 s it stops,
-prints every robot's falls, get-ups, successes and times (judged from the simulator's ground
-truth by the supervisor, never by the controllers), the loop latency and late frames, and draws
-figure 6.1 of the first get-up from the MCAP recording.
+The distributed system as separate processes on this machine (`nao-getup up`): a Zenoh router,
+two NAOs (one lying on its front, one on its back) in a simulator process each, one controller
+per robot, the supervisor under the current league rules and the monitor, all peers on loopback
+with multicast scouting off. Robots that stood are pushed over again after 5-12 s. After about
+60 s it stops, prints every robot's falls, get-ups, successes and times (judged from the
+simulator's ground truth by the supervisor, never by the controllers), the loop latency and late
+frames, and draws figure 6.1 of the first get-up from the MCAP recording.
 
 `--in-process`: the old single-process demo (one pushed robot, simulator and controller in
 lockstep in one process).
