@@ -32,6 +32,16 @@ from .bus.schemas import SCHEMAS, TOPIC_KIND
 log = logging.getLogger("nao.monitor")
 
 
+def _json(d: dict) -> bytes:
+    """A message as JSON for the recording and Foxglove. Most messages hold only finite numbers
+    and go straight to the strict encoder (walking every float first cost 12-24 us of a sensor
+    frame's 80-130 us); one with a NaN or an infinity is cleaned first."""
+    try:
+        return json.dumps(d, allow_nan=False).encode()
+    except ValueError:
+        return json.dumps(_clean(d)).encode()
+
+
 def _clean(v):
     """JSON has no NaN: non-finite floats become null."""
     if isinstance(v, float):
@@ -134,7 +144,7 @@ class MonitorService:
         with self.lock:
             self._update(robot, topic, msg, att)
         if self.writer is not None or self.server is not None:
-            self._channel(key, kind).log(_clean(d), log_time=time.time_ns())
+            self._channel(key, kind).log(_json(d), log_time=time.time_ns())
 
     def _update(self, robot, topic, msg, att) -> None:
         if topic == "referee/state":

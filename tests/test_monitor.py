@@ -137,3 +137,14 @@ def test_plot_from_a_recording_and_its_errors(tmp_path):
         bad = tmp_path / "bad.mcap"
         bad.write_bytes(b"nope")
         recording.plot(bad, tmp_path / "x.png")
+
+
+def test_recorded_json_is_valid_with_and_without_non_finite_values():
+    import json as _j
+
+    from services.monitor_service import _json
+
+    assert _j.loads(_json({"a": [1.0, 2.5], "b": "x"})) == {"a": [1.0, 2.5], "b": "x"}
+    out = _json({"a": [1.0, float("nan")], "b": {"c": float("inf")}})
+    assert b"NaN" not in out and b"Infinity" not in out  # strict JSON: Foxglove would reject these
+    assert _j.loads(out) == {"a": [1.0, None], "b": {"c": None}}
