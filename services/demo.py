@@ -21,9 +21,8 @@ OUT = Path("out/demo")
 
 # The simulator service runs any number of robots in one process; the demo starts two of them, one
 # robot each: Bullet holds the GIL while it steps, so one process steps the robots one after the
-# other on one core, and a robot's answer waits while the other robot's physics runs. On this
-# 2-core machine kind, in six A/B rounds of two robots, two processes lost 0.09-4.6 % of the
-# frames against 1.4-32 % with one, at half the latency (docs/services.md, "Several simulator
+# other on one core, and a robot's answer waits while the other robot's physics runs. Two
+# processes use both cores (measured against one: docs/services.md, "Several simulator
 # processes, measured").
 DEMO_SIM_PROCESSES = 2
 

@@ -33,9 +33,9 @@ log = logging.getLogger("nao.monitor")
 
 
 def _json(d: dict) -> bytes:
-    """A message as JSON for the recording and Foxglove. Most messages hold only finite numbers
-    and go straight to the strict encoder (walking every float first cost 12-24 us of a sensor
-    frame's 80-130 us); one with a NaN or an infinity is cleaned first."""
+    """A message as JSON for the recording and Foxglove (strict JSON: Foxglove rejects NaN).
+    Most messages hold only finite numbers and go straight to the strict encoder, which is
+    cheaper than walking every float first; one with a NaN or an infinity is cleaned first."""
     try:
         return json.dumps(d, allow_nan=False).encode()
     except ValueError:
