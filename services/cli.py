@@ -466,9 +466,12 @@ def cmd_demo(args) -> int:
 
 
 def _sim_processes_ok(args) -> None:
-    k = getattr(args, "sim_processes", 1)
-    if not 1 <= k <= args.robots:
-        raise UsageError(f"--sim-processes {k}: choose 1..{args.robots} (at most one per robot)")
+    from services.up import check_sim_processes
+
+    try:
+        check_sim_processes(args.sim_processes, args.robots)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
 
 
 def _system_args(args):

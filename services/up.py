@@ -128,7 +128,7 @@ class System:
         """Stop the simulator first (no more frames), then the supervisor and the monitor (so that a
         controller's shutdown is not reported as a lost controller), the controllers, the router last."""
         self.stopping = True
-        order = sorted(self.services, key=lambda s: 0 if s.name == "sim" or s.name.startswith("sim-")
+        order = sorted(self.services, key=lambda s: 0 if is_sim(s.name)
                        else 9 if s.name == "router" else 2 if s.name.startswith("ctl") else 1)
         for s in order:
             s.stop()
@@ -143,8 +143,7 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
     simulator processes (robot i in process i mod K), each stepping its own robots' worlds: the
     physics of different processes then runs on different cores, which one process with the GIL
     cannot do."""
-    if not 1 <= sim_processes <= robots:
-        raise ValueError(f"--sim-processes {sim_processes}: choose 1..{robots} (at most one per robot)")
+    check_sim_processes(sim_processes, robots)
     system = System(port or default_port(), out, prefix)
     system.add("router", "services.bus.router", ["--listen", system.endpoint], bus=False)
     sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile]
@@ -170,9 +169,20 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
     return system
 
 
+def check_sim_processes(k: int, robots: int) -> None:
+    """1..robots simulator processes (at most one per robot); raises ValueError."""
+    if not 1 <= k <= robots:
+        raise ValueError(f"--sim-processes {k}: choose 1..{robots} (at most one per robot)")
+
+
 def _sim_names(k: int) -> list[tuple[str, str]]:
     """(service name, shard) of k simulator processes: "sim" alone, else sim-1..sim-k."""
     return [("sim", "0/1")] if k == 1 else [(f"sim-{i + 1}", f"{i}/{k}") for i in range(k)]
+
+
+def is_sim(name: str) -> bool:
+    """Whether a service of the system is one of its simulator processes (`_sim_names`)."""
+    return name == "sim" or name.startswith("sim-")
 
 
 def merge_sim_stats(parts: list[dict]) -> dict:
@@ -180,10 +190,8 @@ def merge_sim_stats(parts: list[dict]) -> dict:
     join, and the latency percentiles are taken again over every process's raw samples."""
     from .simulator_service import _pct
 
-    if len(parts) == 1 and "latency_samples_ms" not in parts[0]:
-        return parts[0]
     out = {"mode": next((p.get("mode") for p in parts if p.get("mode")), None), "robots": {},
-           "sim_processes": len(parts), "drops": {"dropped": 0}}
+           "drops": {"dropped": 0}}
     for key in ("frames", "late_frames", "missed_requests", "lost_frames"):
         out[key] = sum(p.get(key) or 0 for p in parts)
     samples = []
@@ -205,7 +213,7 @@ def summarize(system: System, seconds: float) -> dict:
         p = out / name
         return json.loads(p.read_text()) if p.exists() else None
 
-    parts = [load(f"{s.name}_stats.json") for s in system.services if s.name == "sim" or s.name.startswith("sim-")]
+    parts = [load(f"{s.name}_stats.json") for s in system.services if is_sim(s.name)]
     parts = [p for p in parts if p]
     sim = merge_sim_stats(parts) if parts else {}
     sup = load("supervisor.json") or {}

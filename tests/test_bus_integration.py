@@ -75,20 +75,26 @@ def _truths_in_process(spec, frames):
     return out
 
 
-def test_lockstep_over_the_bus_equals_in_process(tmp_path):
-    """The controller service and the simulator service in lockstep give the in-process trajectory bit for bit."""
-    frames = 250
-    spec = TrialSpec(scenario="back", seed=11)
-    services = [("sim", SIM, ["--robots", "1", "--scenario", "back", "--seed", "11", "--mode", "lockstep"]),
-                ("ctl-r1", CTL, ["--robot", "r1"])]
+def _truths_over_the_bus(tmp_path, services, robot: str, frames: int) -> dict:
+    """The robot's ground truth per frame from services run in lockstep until frame `frames` + 1."""
     with system(tmp_path, services) as (s, session):
-        truths = Collector(session, K.truth("r1"), "ground_truth")
+        truths = Collector(session, K.truth(robot), "ground_truth")
         time.sleep(0.3)
         start_all(s)
         assert truths.wait_for(lambda m: m.frame >= frames + 1, 60), "lockstep stalled"
         bus = {}
         for _, m in truths.items:
             bus.setdefault(m.frame, m)  # republished frames are identical; keep the first
+    return bus
+
+
+def test_lockstep_over_the_bus_equals_in_process(tmp_path):
+    """The controller service and the simulator service in lockstep give the in-process trajectory bit for bit."""
+    frames = 250
+    spec = TrialSpec(scenario="back", seed=11)
+    services = [("sim", SIM, ["--robots", "1", "--scenario", "back", "--seed", "11", "--mode", "lockstep"]),
+                ("ctl-r1", CTL, ["--robot", "r1"])]
+    bus = _truths_over_the_bus(tmp_path, services, "r1", frames)
     local = _truths_in_process(spec, frames)
     assert sorted(bus)[:3] == [1, 2, 3]
     for gt in local:
@@ -105,14 +111,7 @@ def test_a_robot_in_a_second_simulator_process_is_the_same_robot(tmp_path):
     sims = [(f"sim-{i + 1}", SIM, ["--robots", "2", "--seed", "10", "--mode", "lockstep", "--shard", f"{i}/2"])
             for i in range(2)]
     services = sims + [("ctl-r1", CTL, ["--robot", "r1"]), ("ctl-r2", CTL, ["--robot", "r2"])]
-    with system(tmp_path, services) as (s, session):
-        truths = Collector(session, K.truth("r2"), "ground_truth")
-        time.sleep(0.3)
-        start_all(s)
-        assert truths.wait_for(lambda m: m.frame >= frames + 1, 60), "lockstep stalled"
-        bus = {}
-        for _, m in truths.items:
-            bus.setdefault(m.frame, m)
+    bus = _truths_over_the_bus(tmp_path, services, "r2", frames)
     for gt in _truths_in_process(TrialSpec(scenario="back", seed=11), frames):
         assert np.array_equal(bus[gt.frame].torso_position, gt.torso_position), f"frame {gt.frame} differs"
 
