@@ -309,6 +309,29 @@ def cmd_bounds(args) -> int:
     return 0
 
 
+def _check_set(files: list[str]) -> dict:
+    """The motions of the files given, checked together with the other motion files of their folders.
+
+    `next` and `include` name other motions of the set, so a correct file checked alone would fail
+    on a reference its folder resolves; the set is what a controller would load.
+    """
+    import yaml
+
+    from services import motion_loader
+
+    given = [Path(f) for f in files]
+    seen = {p.resolve() for p in given}
+    siblings = []
+    for folder in dict.fromkeys(p.parent for p in given):
+        for path in sorted(folder.glob("*.yaml")):
+            if path.resolve() not in seen:
+                seen.add(path.resolve())
+                siblings.append(path)
+    motions = motion_loader.load_files(given + siblings)
+    names = {yaml.safe_load(p.read_text(encoding="utf-8"))["name"] for p in given}  # valid: loaded above
+    return {name: m for name, m in motions.items() if name in names}
+
+
 def cmd_motions(args) -> int:
     from getup_core.keyframes import MotionError
     from services import motion_loader
@@ -321,7 +344,7 @@ def cmd_motions(args) -> int:
             sys.stdout.write(text)
         return 0
     try:
-        motions = motion_loader.load_files(args.files) if args.files else motion_loader.load_dir()
+        motions = _check_set(args.files) if args.files else motion_loader.load_dir()
     except MotionError as e:
         print(f"nao-getup motions check: error: {e}", file=sys.stderr)
         return 2

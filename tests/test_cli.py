@@ -2,10 +2,24 @@
 import json
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
 CLI = [sys.executable, "-m", "services.cli"]
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_motions_check_one_file_resolves_its_folders_references(tmp_path):
+    """A correct file checked alone is checked with its folder's set; a dangling `next` still fails."""
+    r = subprocess.run(CLI + ["motions", "check", "motions/back.yaml"], capture_output=True, text=True,
+                       timeout=60, cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split()[:2] == ["ok", "back"] and "ok from_split" not in r.stdout
+    lone = tmp_path / "lone.yaml"
+    lone.write_text((ROOT / "motions" / "back.yaml").read_text(encoding="utf-8"), encoding="utf-8")
+    r = subprocess.run(CLI + ["motions", "check", str(lone)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "unknown motion 'from_split'" in r.stderr
 
 
 @pytest.mark.parametrize("argv, needle", [
