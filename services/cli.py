@@ -718,6 +718,8 @@ def main(argv: list[str] | None = None) -> int:
     ap = build_parser()
     args = ap.parse_args(argv)
     try:
+        if getattr(args, "seed", None) is not None and args.seed < 0:
+            raise UsageError(f"--seed {args.seed}: a seed is a non-negative integer")
         return int(args.fn(args) or 0)
     except UsageError as e:
         print(f"nao-getup {args.cmd}: error: {e}", file=sys.stderr)

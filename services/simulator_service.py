@@ -473,6 +473,8 @@ def main(argv=None) -> int:
     try:
         if not 1 <= args.robots <= 64:
             raise ValueError(f"--robots {args.robots}: choose 1..64")
+        if args.seed < 0:
+            raise ValueError(f"--seed {args.seed}: a seed is a non-negative integer")
         shard = parse_shard(args.shard, args.robots)
         specs = robot_specs(args.robots, args.scenario, args.profile, args.seed, shard=shard)
         for s in specs.values():

@@ -24,6 +24,7 @@ def test_motions_check_one_file_resolves_its_folders_references(tmp_path):
 
 @pytest.mark.parametrize("argv, needle", [
     (["sim", "--scenario", "nope"], "unknown scenario 'nope'"),
+    (["run", "--scenario", "back", "--seed", "-1"], "--seed -1: a seed is a non-negative integer"),
     (["sim", "--scenario", "back", "--randomize", "wild"], "unknown randomization profile 'wild'"),
     (["sim", "--scenario", "back", "--slope-deg", "12"], "slope must be within"),
     (["sim", "--scenario", "back", "--friction", "-0.5"], "friction must be a non-negative"),
@@ -153,6 +154,11 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     (["sim-service", "--robots", "2", "--shard", "2/2"], "--shard '2/2': need 0 <= I < K <= --robots (2)"),
     (["monitor", "--zenoh", "nowhere.json5"], "--zenoh nowhere.json5"),
     (["router", "--zenoh", "nowhere.json5"], "--zenoh nowhere.json5"),
+    (["monitor", "--connect", "garbage"], "--connect 'garbage': not a Zenoh endpoint"),
+    (["controller", "--listen", "nowhere"], "--listen 'nowhere': not a Zenoh endpoint"),
+    (["router", "--listen", "7447"], "--listen '7447': not a Zenoh endpoint"),
+    (["sim-service", "--seed", "-1"], "--seed -1: a seed is a non-negative integer"),
+    (["up", "--seed", "-2"], "--seed -2: a seed is a non-negative integer"),
 ])
 def test_services_bad_input_one_line_exit_2(argv, needle):
     assert_one_line_error(argv, needle)

@@ -19,7 +19,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     import zenoh
 
-    from .session import open_session
+    from .session import open_session, set_endpoints
 
     zenoh.init_log_from_env_or("error")
     if args.zenoh:
@@ -33,16 +33,19 @@ def main(argv=None) -> int:
         users = json.loads(cfg.get_json("transport/auth/usrpwd/dictionary_file") or "null")
         if users and not Path(users).is_absolute():  # relative to the config file, not to the cwd
             cfg.insert_json5("transport/auth/usrpwd/dictionary_file", json.dumps(str(Path(args.zenoh).parent / users)))
-        if args.listen:
-            cfg.insert_json5("listen/endpoints", json.dumps([args.listen]))
     else:
         cfg = zenoh.Config()
         cfg.insert_json5("mode", json.dumps("router"))
-        cfg.insert_json5("listen/endpoints", json.dumps([args.listen or "tcp/127.0.0.1:7447"]))
         cfg.insert_json5("scouting/multicast/enabled", "false")
         if os.environ.get("NAO_ZENOH_LOWLATENCY") == "1":
             cfg.insert_json5("transport/unicast/lowlatency", "true")
             cfg.insert_json5("transport/unicast/qos/enabled", "false")
+    if args.listen or not args.zenoh:
+        try:
+            set_endpoints(cfg, "listen", [args.listen or "tcp/127.0.0.1:7447"])
+        except ValueError as e:
+            print(f"router: {e}", file=sys.stderr)
+            return 2
     stop = threading.Event()
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, lambda *_: stop.set())

@@ -30,8 +30,8 @@ def config(path: str | Path | None = None, mode: str | None = None, connect: lis
         cfg = zenoh.Config()
         cfg.insert_json5("mode", json.dumps(mode or "peer"))
         cfg.insert_json5("scouting/multicast/enabled", "false")
-        cfg.insert_json5("listen/endpoints", json.dumps(listen if listen is not None else ["tcp/127.0.0.1:0"]))
-        cfg.insert_json5("connect/endpoints", json.dumps(connect if connect is not None else [DEFAULT_ROUTER]))
+        set_endpoints(cfg, "listen", listen if listen is not None else ["tcp/127.0.0.1:0"])
+        set_endpoints(cfg, "connect", connect if connect is not None else [DEFAULT_ROUTER])
         # reconnect within about half a second after a router restart (the default backs off to 4 s)
         cfg.insert_json5("connect/retry", json.dumps({"period_init_ms": 100, "period_max_ms": 500,
                                                       "period_increase_factor": 1.5}))
@@ -42,10 +42,22 @@ def config(path: str | Path | None = None, mode: str | None = None, connect: lis
     if mode is not None:
         cfg.insert_json5("mode", json.dumps(mode))
     if connect is not None:
-        cfg.insert_json5("connect/endpoints", json.dumps(connect))
+        set_endpoints(cfg, "connect", connect)
     if listen is not None:
-        cfg.insert_json5("listen/endpoints", json.dumps(listen))
+        set_endpoints(cfg, "listen", listen)
     return _auth(cfg, user, password)
+
+
+def set_endpoints(cfg, which: str, endpoints: list[str]) -> None:
+    """`which` ("connect" or "listen") endpoints; ValueError naming the option and the endpoint
+    that Zenoh rejects, instead of Zenoh's multi-line error with its source location."""
+    for ep in endpoints:
+        try:
+            cfg.insert_json5(f"{which}/endpoints", json.dumps([ep]))
+        except Exception:  # zenoh.ZError
+            raise ValueError(f"--{which} {ep!r}: not a Zenoh endpoint (<protocol>/<address>, "
+                             f"e.g. tcp/127.0.0.1:7447)") from None
+    cfg.insert_json5(f"{which}/endpoints", json.dumps(endpoints))
 
 
 def load_file(path: str | Path):
@@ -77,7 +89,7 @@ def open_session(cfg, attempts: int = 40, wait_s: float = 0.25):
         except Exception as e:  # zenoh.ZError: unable to connect
             last = e
             time.sleep(wait_s)
-    raise RuntimeError(f"cannot open a Zenoh session: {last}")
+    raise RuntimeError(f"cannot open a Zenoh session: {str(last).split(' at ')[0]}")  # without Zenoh's source location
 
 
 def add_arguments(ap) -> None:
