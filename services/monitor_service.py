@@ -21,6 +21,7 @@ import math
 import sys
 import threading
 import time
+from pathlib import Path
 from collections import deque
 from dataclasses import dataclass, field
 
@@ -85,16 +86,29 @@ class MonitorService:
         self.channels: dict[str, object] = {}
         self._decl = []
 
-    def start(self) -> None:
-        if self.record_path or self.foxglove_port is not None:
-            import foxglove
+    def open_outputs(self) -> None:
+        """The recording and the Foxglove server; ValueError naming the option when either cannot
+        be opened (a folder that cannot be made, a port in use), before anything is subscribed."""
+        if self.writer is not None or self.server is not None or not (self.record_path or self.foxglove_port is not None):
+            return
+        import foxglove
 
-            foxglove.set_log_level("ERROR")
-            if self.record_path:
+        foxglove.set_log_level("ERROR")
+        if self.record_path:
+            try:
+                Path(self.record_path).parent.mkdir(parents=True, exist_ok=True)
                 self.writer = foxglove.open_mcap(self.record_path, allow_overwrite=True)
-            if self.foxglove_port is not None:
+            except (OSError, RuntimeError) as e:
+                raise ValueError(f"--record {self.record_path}: cannot write: {e}") from None
+        if self.foxglove_port is not None:
+            try:
                 self.server = foxglove.start_server(name="nao-getup", host=self.foxglove_host, port=self.foxglove_port)
-                log.info("Foxglove WebSocket on ws://%s:%d", self.foxglove_host, self.server.port)
+            except (OSError, RuntimeError) as e:
+                raise ValueError(f"--foxglove-port {self.foxglove_port}: {str(e).removeprefix('FoxgloveError: ')}") from None
+            log.info("Foxglove WebSocket on ws://%s:%d", self.foxglove_host, self.server.port)
+
+    def start(self) -> None:
+        self.open_outputs()
         self._decl.append(self.session.declare_subscriber(self.keys.everything(), self._on_sample))
         self._decl.append(self.session.declare_queryable(self.keys.stats("monitor"), self._on_stats))
 
@@ -199,6 +213,13 @@ def main(argv=None) -> int:
         print(f"monitor: {e}", file=sys.stderr)
         return 2
     svc = MonitorService(session, Keys(args.prefix), args.record, args.foxglove_port, args.foxglove_host)
+    try:
+        svc.open_outputs()
+    except ValueError as e:
+        svc.close()
+        session.close()
+        print(f"monitor: {e}", file=sys.stderr)
+        return 2
     tty = sys.stdout.isatty()
 
     def tick() -> None:

@@ -3,12 +3,13 @@
 It starts, in this order: a router (a Python Zenoh session in router mode), the simulator
 service for N robots, one controller per robot, the supervisor and (optionally) the monitor,
 every service a peer on loopback that finds the others through the router. It restarts a service
-that crashed (exit code not 0, at most `max_restarts` times each), stops everything cleanly on
+that crashed (exit code not 0, at most `max_restarts` times each; not one that refused its
+arguments with exit code 2, such as a monitor whose Foxglove port is taken), stops everything cleanly on
 Ctrl-C or after `--duration`, and writes a summary JSON:
 
 - per robot: falls, get-ups, successes, times to start and to stand, penalties (the supervisor);
 - the loop latency p50/p99/max and late frames (the simulator), the controllers' counters, and
-  which services were restarted.
+  which services were restarted and which refused their arguments.
 
 Each service's log goes to <out>/<service>.log; the monitor's table goes to the terminal.
 """
@@ -23,6 +24,8 @@ import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+USAGE_EXIT = 2  # every service's exit code for input it refuses; restarting cannot help
 
 
 def free_port() -> int:
@@ -50,6 +53,7 @@ class Service:
     log: Path | None
     proc: subprocess.Popen | None = None
     restarts: int = 0
+    refused: bool = False
     _fh: object = None
 
     def start(self) -> None:
@@ -85,6 +89,7 @@ class System:
     prefix: str = ""
     services: list[Service] = field(default_factory=list)
     max_restarts: int = 3
+    refused: list = field(default_factory=list)  # services that exited with USAGE_EXIT, not restarted
     stopping: bool = False
 
     @property
@@ -117,6 +122,11 @@ class System:
         for s in self.services:
             rc = s.proc.poll() if s.proc is not None else None
             if rc is None or self.stopping:
+                continue
+            if rc == USAGE_EXIT:  # it refused its arguments (a port in use, a bad path): it would again
+                if not s.refused:
+                    s.refused = True
+                    self.refused.append(s.name)
                 continue
             if rc != 0 and s.restarts < self.max_restarts:
                 s.restarts += 1
@@ -235,6 +245,7 @@ def summarize(system: System, seconds: float) -> dict:
         "controllers": {s.name: load(f"{s.name}_stats.json") for s in system.services if s.name.startswith("ctl-")},
         "dropped_messages": {"sim": (sim.get("drops") or {}).get("dropped"), "supervisor": sup.get("dropped")},
         "restarts": {s.name: s.restarts for s in system.services if s.restarts},
+        "refused": [s.name for s in system.services if s.refused],
         "recording": str(out / "recording.mcap") if (out / "recording.mcap").exists() else None,
     }
 
@@ -254,6 +265,9 @@ def run(system: System, duration: float | None, quiet: bool = False) -> dict:
             for name in system.watch():
                 if not quiet:
                     print(f"up: {name} exited unexpectedly; restarted", flush=True)
+            while system.refused and not quiet:
+                print(f"up: {system.refused.pop(0)} refused its arguments (exit {USAGE_EXIT}, its error above "
+                      f"or in its log); not restarted", flush=True)
     finally:
         system.stop()
         for s, h in old.items():

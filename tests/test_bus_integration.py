@@ -370,6 +370,16 @@ def test_up_restarts_a_crashed_service(tmp_path):
         assert ctl.proc.poll() is None, "running again"
 
 
+def test_up_does_not_restart_a_service_that_refused_its_arguments(tmp_path):
+    """Exit code 2 is bad input (here an endpoint Zenoh rejects): a restart would fail the same way."""
+    with system(tmp_path, [("ctl-r1", CTL, ["--robot", "r1", "--listen", "nowhere"])]) as (s, session):
+        start_all(s)
+        ctl = s.get("ctl-r1")
+        assert ctl.proc.wait(30) == 2
+        assert s.watch() == [] and ctl.restarts == 0 and s.refused == ["ctl-r1"] and ctl.refused
+        assert s.watch() == [] and s.refused == ["ctl-r1"], "named once"
+
+
 def test_up_stops_cleanly_on_ctrl_c_and_writes_its_summary(tmp_path):
     out = tmp_path / "up"
     summary = tmp_path / "s.json"

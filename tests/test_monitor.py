@@ -148,3 +148,27 @@ def test_recorded_json_is_valid_with_and_without_non_finite_values():
     out = _json({"a": [1.0, float("nan")], "b": {"c": float("inf")}})
     assert b"NaN" not in out and b"Infinity" not in out  # strict JSON: Foxglove would reject these
     assert _j.loads(out) == {"a": [1.0, None], "b": {"c": None}}
+
+
+def test_outputs_that_cannot_open_are_one_line_errors_before_anything_is_subscribed(bus, tmp_path):
+    """A recording in a folder not yet made is made; one that cannot be written, or a Foxglove
+    port already taken, is a ValueError naming the option (the CLI prints it and exits 2)."""
+    mon, _ = bus
+    nested = tmp_path / "a" / "b" / "game.mcap"
+    svc = MonitorService(mon, K, str(nested), None)
+    svc.open_outputs()
+    svc.close()
+    assert nested.exists()
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    with pytest.raises(ValueError, match=r"^--record .*: cannot write"):
+        MonitorService(mon, K, str(blocker / "x.mcap"), None).open_outputs()
+    first = MonitorService(mon, K, None, 0)
+    first.open_outputs()
+    try:
+        second = MonitorService(mon, K, None, first.server.port)
+        with pytest.raises(ValueError, match=rf"^--foxglove-port {first.server.port}: .*in use"):
+            second.open_outputs()
+        assert second._decl == [], "nothing subscribed"
+    finally:
+        first.close()
