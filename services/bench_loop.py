@@ -71,4 +71,5 @@ def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1) -> d
                                "late_or_missed_listed": len(late), "of_which_during_a_stall": _explained(late, gaps)},
             "per_robot": loop.get("per_robot"),
             "controller_step_ms": {k: (v or {}).get("step_ms") for k, v in summary["controllers"].items()},
-            "restarts": summary["restarts"], "reference_loop_ms": {"before": ref, "after": reference_loop_ms()}}
+            "restarts": summary["restarts"], "cpu": summary.get("cpu"),
+            "reference_loop_ms": {"before": ref, "after": reference_loop_ms()}}

@@ -530,7 +530,7 @@ def cmd_up(args) -> int:
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
-    print(json.dumps({k: summary[k] for k in ("robots", "loop", "restarts", "recording")}, indent=1))
+    print(json.dumps({k: summary[k] for k in ("robots", "loop", "restarts", "recording", "cpu")}, indent=1))
     _write_json(args.json, summary)
     return 0
 

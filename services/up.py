@@ -9,7 +9,8 @@ Ctrl-C or after `--duration`, and writes a summary JSON:
 
 - per robot: falls, get-ups, successes, times to start and to stand, penalties (the supervisor);
 - the loop latency p50/p99/max and late frames (the simulator), the controllers' counters, and
-  which services were restarted and which refused their arguments.
+  which services were restarted and which refused their arguments;
+- each service's share of a core (`cpu`, from /proc), counted from CPU_FROM_S after the start.
 
 Each service's log goes to <out>/<service>.log; the monitor's table goes to the terminal.
 """
@@ -216,7 +217,58 @@ def merge_sim_stats(parts: list[dict]) -> dict:
     return out
 
 
-def summarize(system: System, seconds: float) -> dict:
+def cpu_seconds(pid: int) -> float | None:
+    """User plus system CPU seconds of a running process so far (Linux /proc; None elsewhere or
+    once it has gone)."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+class CpuWindow:
+    """Each service's share of a core between `begin()` and `end()`: what the machine's cores are
+    spent on, so a run that falls behind says which process took them. A service restarted in
+    between is left out (its counter started again)."""
+
+    def __init__(self) -> None:
+        self.t0: float | None = None
+        self.start: dict[str, tuple[int, float]] = {}
+        self.share: dict[str, float] = {}
+        self.window_s: float | None = None
+
+    def begin(self, system: System) -> None:
+        self.t0 = time.monotonic()
+        self.start = {s.name: (s.proc.pid, c) for s in system.services
+                      if s.proc is not None and (c := cpu_seconds(s.proc.pid)) is not None}
+
+    def end(self, system: System) -> None:
+        if self.t0 is None:
+            return
+        self.window_s = time.monotonic() - self.t0
+        for s in system.services:
+            pid, c0 = self.start.get(s.name, (None, None))
+            c1 = cpu_seconds(pid) if s.proc is not None and s.proc.pid == pid else None
+            if c1 is not None and self.window_s > 0:
+                self.share[s.name] = round((c1 - c0) / self.window_s, 3)
+
+    def summary(self) -> dict | None:
+        if not self.share:
+            return None
+        return {"window_s": round(self.window_s, 1), "share_of_a_core": self.share,
+                "total_cores": round(sum(self.share.values()), 2), "cores": os.cpu_count()}
+
+
+def format_cpu(cpu: dict | None) -> str | None:
+    """One line: each service's share of a core, busiest first, and the sum against the cores."""
+    if not cpu:
+        return None
+    parts = ", ".join(f"{k} {v:.2f}" for k, v in sorted(cpu["share_of_a_core"].items(), key=lambda kv: -kv[1]))
+    return f"{parts}; {cpu['total_cores']:.2f} of {cpu['cores']} cores over {cpu['window_s']:g} s"
+
+
+def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> dict:
     out = system.out
 
     def load(name):
@@ -246,12 +298,17 @@ def summarize(system: System, seconds: float) -> dict:
         "dropped_messages": {"sim": (sim.get("drops") or {}).get("dropped"), "supervisor": sup.get("dropped")},
         "restarts": {s.name: s.restarts for s in system.services if s.restarts},
         "refused": [s.name for s in system.services if s.refused],
+        "cpu": cpu.summary() if cpu is not None else None,
         "recording": str(out / "recording.mcap") if (out / "recording.mcap").exists() else None,
     }
 
 
+CPU_FROM_S = 5.0  # the services load and connect first; their CPU is counted from then on
+
+
 def run(system: System, duration: float | None, quiet: bool = False) -> dict:
     stop = {"flag": False}
+    cpu = CpuWindow()
 
     def handler(*_):
         stop["flag"] = True
@@ -262,6 +319,8 @@ def run(system: System, duration: float | None, quiet: bool = False) -> dict:
         system.start()
         while not stop["flag"] and (duration is None or time.monotonic() - t0 < duration):
             time.sleep(0.2)
+            if cpu.t0 is None and time.monotonic() - t0 >= CPU_FROM_S:
+                cpu.begin(system)
             for name in system.watch():
                 if not quiet:
                     print(f"up: {name} exited unexpectedly; restarted", flush=True)
@@ -269,7 +328,8 @@ def run(system: System, duration: float | None, quiet: bool = False) -> dict:
                 print(f"up: {system.refused.pop(0)} refused its arguments (exit {USAGE_EXIT}, its error above "
                       f"or in its log); not restarted", flush=True)
     finally:
+        cpu.end(system)
         system.stop()
         for s, h in old.items():
             signal.signal(s, h)
-    return summarize(system, time.monotonic() - t0)
+    return summarize(system, time.monotonic() - t0, cpu)

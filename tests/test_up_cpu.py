@@ -1,0 +1,52 @@
+"""`up`'s CPU window: each service's share of a core, so a run that falls behind says which
+process took the cores (Linux /proc)."""
+from __future__ import annotations
+
+import subprocess
+import sys
+import time
+
+import pytest
+
+from services import up
+
+pytestmark = pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc")
+
+BURN = "import time\nt = time.process_time()\nwhile time.process_time() - t < 1.5: pass\ntime.sleep(30)"
+
+
+def test_a_busy_service_shows_its_share_and_an_idle_one_almost_none(tmp_path):
+    system = up.System(0, tmp_path)
+    busy = system.add("busy", "x", [], log=False, bus=False)
+    idle = system.add("idle", "x", [], log=False, bus=False)
+    gone = system.add("restarted", "x", [], log=False, bus=False)
+    busy.proc = subprocess.Popen([sys.executable, "-c", BURN])
+    idle.proc = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    gone.proc = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        time.sleep(0.3)
+        cpu = up.CpuWindow()
+        cpu.begin(system)
+        gone.proc.kill()
+        gone.proc.wait()
+        gone.proc = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])  # a new pid
+        time.sleep(2.0)
+        cpu.end(system)
+        out = cpu.summary()
+        share = out["share_of_a_core"]
+        assert set(share) == {"busy", "idle"}, "a service restarted in the window is left out"
+        assert share["busy"] > 0.3 and share["idle"] < 0.05
+        assert out["total_cores"] == pytest.approx(share["busy"] + share["idle"], abs=0.01)
+        line = up.format_cpu(out)
+        assert line.startswith("busy ") and line.endswith(f"of {out['cores']} cores over {out['window_s']:g} s")
+    finally:
+        for s in (busy, idle, gone):
+            s.proc.kill()
+            s.proc.wait()
+
+
+def test_no_window_no_figure():
+    cpu = up.CpuWindow()
+    cpu.end(up.System(0, None))
+    assert cpu.summary() is None and up.format_cpu(None) is None
+    assert up.cpu_seconds(2 ** 22 + 12345) is None  # no such process
