@@ -359,6 +359,33 @@ def test_controller_hot_reload_keeps_the_good_set_and_takes_a_good_edit(tmp_path
         s.close()
 
 
+def test_a_killed_router_is_restarted_and_the_loop_goes_on_through_it(tmp_path):
+    """The router only introduces the peers: while it is down the simulator and the controller keep
+    their direct link, and once `up` has restarted it the services are found through it again."""
+    from services.bus import session as zs
+
+    with system(tmp_path, [("sim", SIM, ["--robots", "1", "--scenario", "back", "--seed", "1"]),
+                           ("ctl-r1", CTL, ["--robot", "r1"])]) as (s, session):
+        start_all(s)
+        reqs = Collector(session, K.joint_request("r1"), "joint_request")
+        assert reqs.wait_for(lambda m: m.frame > 50, 40), "the loop runs"
+        router = s.get("router")
+        router.proc.send_signal(signal.SIGKILL)
+        router.proc.wait(5)
+        time.sleep(0.5)
+        n = len(reqs.items)
+        time.sleep(1.0)
+        assert len(reqs.items) > n + 50, "requests still flow with the router down (100 per second)"
+        assert s.watch() == ["router"] and router.restarts == 1
+        time.sleep(1.5)  # the services' reconnect period is 0.1-0.5 s
+        late = zs.open_session(zs.config(connect=[s.endpoint]))  # knows only the router
+        try:
+            fresh = Collector(late, K.joint_request("r1"), "joint_request")
+            assert fresh.wait_for(lambda m: True, 15), "a newcomer finds the loop through the new router"
+        finally:
+            late.close()
+
+
 def test_up_restarts_a_crashed_service(tmp_path):
     with system(tmp_path, [("ctl-r1", CTL, ["--robot", "r1"])]) as (s, session):
         start_all(s)
