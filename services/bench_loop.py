@@ -73,3 +73,18 @@ def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1) -> d
             "controller_step_ms": {k: (v or {}).get("step_ms") for k, v in summary["controllers"].items()},
             "restarts": summary["restarts"], "cpu": summary.get("cpu"),
             "reference_loop_ms": {"before": ref, "after": reference_loop_ms()}}
+
+
+def headline(out: dict) -> str:
+    """The run in one line, after its JSON: what a reader compares between runs."""
+    from .up import format_cpu
+
+    lat = out.get("latency_ms") or {}
+    lost = out.get("lost_share")
+    line = (f"bench loop: {out['robots']} robot(s) in {out['sim_processes']} simulator process(es), "
+            f"{out['frames']} frames in a {out['seconds']:g} s run; latency p50 {lat.get('p50')} / p99 {lat.get('p99')} ms; "
+            f"late {out['late_frames']}, missed {out['missed_requests']}, lost {out['lost_frames']}"
+            + (f" ({100 * lost:.2f} %)" if lost is not None else ""))
+    cpu = format_cpu(out.get("cpu"))
+    return line + (f"; CPU {cpu}" if cpu else "")
+

@@ -425,6 +425,9 @@ def cmd_bench(args) -> int:
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
     print(json.dumps(out, indent=2))
+    if args.what == "loop":
+        from services import bench_loop
+        print(bench_loop.headline(out))
     _write_json(args.json, out)
     return 0
 

@@ -50,3 +50,16 @@ def test_no_window_no_figure():
     cpu.end(up.System(0, None))
     assert cpu.summary() is None and up.format_cpu(None) is None
     assert up.cpu_seconds(2 ** 22 + 12345) is None  # no such process
+
+
+def test_bench_loop_headline_names_the_figures_of_its_json():
+    from services.bench_loop import headline
+
+    out = {"robots": 2, "sim_processes": 2, "frames": 4000, "seconds": 20, "latency_ms": {"p50": 1.5, "p99": 5.2},
+           "late_frames": 3, "missed_requests": 29, "lost_frames": 29, "lost_share": 0.00724,
+           "cpu": {"window_s": 18.0, "share_of_a_core": {"sim-1": 0.42, "ctl-r1": 0.12}, "total_cores": 0.54, "cores": 2}}
+    line = headline(out)
+    assert line.startswith("bench loop: 2 robot(s) in 2 simulator process(es), 4000 frames in a 20 s run")
+    assert "p50 1.5 / p99 5.2 ms" in line and "lost 29 (0.72 %)" in line
+    assert line.endswith("CPU sim-1 0.42, ctl-r1 0.12; 0.54 of 2 cores over 18 s")
+    assert "CPU" not in headline(dict(out, cpu=None))
