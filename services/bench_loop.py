@@ -88,3 +88,29 @@ def headline(out: dict) -> str:
     cpu = format_cpu(out.get("cpu"))
     return line + (f"; CPU {cpu}" if cpu else "")
 
+
+TARGET_LATE_SHARE = 0.001  # issue 11: "< 0.1 % late frames" (late or missed, of all frames)
+
+
+def capacity(max_robots: int, seconds: float, sim_processes: int = 1, seed: int = 0, progress=None) -> dict:
+    """How many robots this machine runs in real time: `run` with 1, 2, ... robots (each with
+    min(sim_processes, robots) simulator processes) until a run misses the target, so the answer
+    to "how many can" is measured, not estimated. One run per count: the VM's hour moves it, so
+    the answer holds for the hour it was measured in (`reference_loop_ms` in every run)."""
+    runs = []
+    best = 0
+    for n in range(1, max_robots + 1):
+        out = run(n, seconds, seed=seed, sim_processes=min(sim_processes, n))
+        met = out["late_share"] is not None and out["late_share"] < TARGET_LATE_SHARE
+        runs.append({"robots": n, "sim_processes": out["sim_processes"], "met": met, "late_share": out["late_share"],
+                     "lost_share": out["lost_share"], "latency_ms": out["latency_ms"],
+                     "cpu_cores": (out.get("cpu") or {}).get("total_cores"), "reference_loop_ms": out["reference_loop_ms"]})
+        if progress is not None:
+            progress(headline(out) + ("" if met else f"  -> misses the target ({TARGET_LATE_SHARE:.1%} late)"))
+        if not met:
+            break
+        best = n
+    return {"benchmark": "loop capacity", "seconds": seconds, "sim_processes": sim_processes,
+            "target_late_share": TARGET_LATE_SHARE, "robots_in_real_time": best, "runs": runs,
+            "host": out["host"]}
+

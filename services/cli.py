@@ -421,6 +421,14 @@ def cmd_bench(args) -> int:
         if not 1 <= args.seconds <= 3600:
             raise UsageError(f"--seconds {args.seconds:g}: real-time seconds must be in [1, 3600]")
         _sim_processes_ok(args)
+        if args.capacity:
+            out = bench_loop.capacity(args.robots, args.seconds, args.sim_processes,
+                                      progress=lambda line: print(line, flush=True))
+            print(json.dumps(out, indent=2))
+            print(f"bench loop --capacity: {out['robots_in_real_time']} robot(s) within "
+                  f"{bench_loop.TARGET_LATE_SHARE:.1%} late frames")
+            _write_json(args.json, out)
+            return 0
         out = bench_loop.run(args.robots, args.seconds, sim_processes=args.sim_processes)
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
@@ -655,6 +663,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sim-processes", type=int, default=1, metavar="K",
                    help="(loop) split the robots over K simulator processes (default 1: one process for all)")
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
+    p.add_argument("--capacity", action="store_true",
+                   help="(loop) run 1, 2, ... --robots robots until a run has 0.1 %% late frames or more: how many fit")
     p.add_argument("--json", default=None, metavar="FILE")
     p.add_argument("--solver", default=None, metavar="ITERATIONS[,INNER]", help="(sim) other solver settings")
     p.set_defaults(fn=cmd_bench)

@@ -143,6 +143,7 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     (["up", "--falls", "often"], "--falls 'often'"),
     (["up", "--robots", "2", "--sim-processes", "3"], "--sim-processes 3: choose 1..2"),
     (["bench", "loop", "--robots", "2", "--sim-processes", "0"], "--sim-processes 0: choose 1..2"),
+    (["bench", "loop", "--capacity", "--robots", "2", "--sim-processes", "3"], "--sim-processes 3: choose 1..2"),
     (["plot", "missing.mcap"], "missing.mcap: no such recording"),
     (["bench", "loop", "--robots", "99"], "--robots 99: choose 1..64"),
     (["controller", "--robot", "R 1"], "robot id 'R 1'"),
