@@ -104,7 +104,8 @@ def capacity(max_robots: int, seconds: float, sim_processes: int = 1, seed: int 
         met = out["late_share"] is not None and out["late_share"] < TARGET_LATE_SHARE
         runs.append({"robots": n, "sim_processes": out["sim_processes"], "met": met, "late_share": out["late_share"],
                      "lost_share": out["lost_share"], "latency_ms": out["latency_ms"],
-                     "cpu_cores": (out.get("cpu") or {}).get("total_cores"), "reference_loop_ms": out["reference_loop_ms"]})
+                     "cpu_cores": (out.get("cpu") or {}).get("total_cores"), "machine_stalls": out["machine_stalls"],
+                     "reference_loop_ms": out["reference_loop_ms"]})
         if progress is not None:
             progress(headline(out) + ("" if met else f"  -> misses the target ({TARGET_LATE_SHARE:.1%} late)"))
         if not met:

@@ -14,7 +14,8 @@ def test_capacity_stops_at_the_first_run_that_misses_the_target(monkeypatch):
         return {"robots": robots, "sim_processes": sim_processes, "frames": 100 * robots, "seconds": seconds,
                 "latency_ms": {"p50": 1.0, "p99": 2.0}, "late_frames": 0, "missed_requests": 0, "lost_frames": 0,
                 "late_share": shares[robots], "lost_share": shares[robots], "cpu": None,
-                "reference_loop_ms": {"before": 60, "after": 61}, "wall_s": seconds, "host": {"cpus": 2}}
+                "reference_loop_ms": {"before": 60, "after": 61}, "wall_s": seconds, "host": {"cpus": 2},
+                "machine_stalls": {"count": 0}}
 
     monkeypatch.setattr(bench_loop, "run", fake_run)
     lines = []
