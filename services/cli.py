@@ -423,13 +423,13 @@ def cmd_bench(args) -> int:
         _sim_processes_ok(args)
         if args.capacity:
             out = bench_loop.capacity(args.robots, args.seconds, args.sim_processes,
-                                      progress=lambda line: print(line, flush=True))
+                                      progress=lambda line: print(line, flush=True), pipeline=not args.no_pipeline)
             print(json.dumps(out, indent=2))
             print(f"bench loop --capacity: {out['robots_in_real_time']} robot(s) within "
                   f"{bench_loop.TARGET_LATE_SHARE:.1%} late frames")
             _write_json(args.json, out)
             return 0
-        out = bench_loop.run(args.robots, args.seconds, sim_processes=args.sim_processes)
+        out = bench_loop.run(args.robots, args.seconds, sim_processes=args.sim_processes, pipeline=not args.no_pipeline)
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
     print(json.dumps(out, indent=2))
@@ -537,7 +537,7 @@ def cmd_up(args) -> int:
     system = up.build(args.robots, Path(args.out), port=args.port, scenario=args.scenario, falls=args.falls,
                       rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
                       monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
-                      prefix=args.prefix, sim_processes=args.sim_processes)
+                      prefix=args.prefix, sim_processes=args.sim_processes, pipeline=not args.no_pipeline)
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
@@ -663,6 +663,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--sim-processes", type=int, default=1, metavar="K",
                    help="(loop) split the robots over K simulator processes (default 1: one process for all)")
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
+    p.add_argument("--no-pipeline", action="store_true",
+                   help="(loop) the simulator steps each frame at its tick and sends it after, as before (for comparison)")
     p.add_argument("--capacity", action="store_true",
                    help="(loop) run 1, 2, ... --robots robots until a run has 0.1 %% late frames or more: how many fit")
     p.add_argument("--json", default=None, metavar="FILE")
@@ -706,6 +708,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--foxglove-port", type=int, default=None, help="serve the live topics to Foxglove on this port")
     p.add_argument("--sim-processes", type=int, default=1, metavar="K",
                    help="split the robots over K simulator processes (default 1: one process for all)")
+    p.add_argument("--no-pipeline", action="store_true",
+                   help="the simulator steps each frame at its tick and sends it after, as before (for comparison)")
     p.set_defaults(fn=cmd_up)
 
     p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")

@@ -95,6 +95,10 @@ class _Robot:
     push_after_s: float | None = None
     disturbed_until: float = -1.0
     last_truth: object = None
+    pending: tuple | None = None  # (frame, sensor payload, truth payload), prepared, not yet sent
+    sent: object = None  # the frame last sent
+    apply: JointRequest | None = None  # pipelined: the request queued at the next physics step
+    physics_s: float = 0.004  # pipelined: a decaying maximum of one step's physics, for the wait
 
 
 def _count_loss(r: _Robot, kind: str, t0: float | None = None) -> None:
@@ -117,9 +121,13 @@ def _count_loss(r: _Robot, kind: str, t0: float | None = None) -> None:
 class SimulatorService:
     def __init__(self, session, robots: dict[str, TrialSpec], keys: Keys = Keys(), mode: str = "realtime",
                  falls_schedule: FallSchedule = FallSchedule(), seed: int = 0, lockstep_timeout: float = 2.0,
-                 start_timeout: float = 30.0, truth_detail: bool = False, shard: tuple[int, int] = (0, 1)) -> None:
+                 start_timeout: float = 30.0, truth_detail: bool = False, shard: tuple[int, int] = (0, 1),
+                 pipeline: bool | None = None) -> None:
         if mode not in ("realtime", "lockstep"):
             raise ValueError(f"--mode {mode!r}: choose realtime or lockstep")
+        if pipeline and mode != "realtime":
+            raise ValueError("the pipeline is for real-time mode only (lockstep steps on each answer)")
+        self.pipeline = mode == "realtime" if pipeline is None else pipeline  # real time: pipelined unless asked not to
         self.session = session
         self.keys = keys
         self.mode = mode
@@ -236,7 +244,7 @@ class SimulatorService:
             elif c == "push":
                 self._push(r, cmd.get("side", "back"), float(cmd.get("impulse", FALL_PUSH_NS)))
             if done is not None:
-                done.put(wire.encode("sensor_frame", r.robot.sim.last_frame))
+                done.put(wire.encode("sensor_frame", r.sent))
 
     def _reset(self, r: _Robot, spec: TrialSpec) -> None:
         frame = r.robot.reset(spec)  # new world, frame counter from 1: the controller starts a new life
@@ -245,6 +253,10 @@ class SimulatorService:
         r.push_after_s = None
         r.pub_ns.clear()
         self._publish(r, frame)
+        if self.pipeline:
+            shorten_pipeline(r.robot)
+            r.apply = None
+            self._compute(r)  # frame 2, sent at the next tick
 
     def _push(self, r: _Robot, side: str, impulse: float) -> None:
         from .sim.world import Push
@@ -256,21 +268,42 @@ class SimulatorService:
 
     # ------------------------------------------------------------------ stepping
     def _publish(self, r: _Robot, frame) -> None:
+        self._prepare(r, frame)
+        self._send(r)
+
+    def _prepare(self, r: _Robot, frame) -> None:
+        """The frame and its ground truth, encoded, ready to send (the truth is read now, from the
+        world the frame was measured in)."""
         sim = r.robot.sim
         gt = r.robot.truth()
         gt.disturbed = sim.time <= r.disturbed_until
         if self.truth_detail:
             gt.com_foot = tuple(float(v) for v in sim.true_com_foot())
         r.last_truth = gt
+        r.pending = (frame, wire.encode("sensor_frame", frame), wire.encode("ground_truth", gt))
+
+    def _send(self, r: _Robot) -> None:
+        frame, sensors, truth = r.pending
+        r.pending = None
+        r.sent = frame
         r.frame_no = frame.frame
         r.answered.clear()
         now = time.monotonic_ns()
         r.pub_ns[frame.frame] = now
         r.pub_ns.pop(frame.frame - 200, None)
         r.seq += 1
-        r.pub_sensors.put(wire.encode("sensor_frame", frame), attachment=wire.attachment(r.seq, now))
-        r.pub_truth.put(wire.encode("ground_truth", gt), attachment=wire.attachment(r.seq, now))
+        r.pub_sensors.put(sensors, attachment=wire.attachment(r.seq, now))
+        r.pub_truth.put(truth, attachment=wire.attachment(r.seq, now))
         r.frames += 1
+
+    def _compute(self, r: _Robot) -> None:
+        """Pipelined: the next frame's physics, with the request received by this tick (`r.apply`),
+        prepared to be sent at the next tick; its duration feeds the wait before the next one."""
+        a = time.monotonic()
+        req = r.apply if r.apply is not None else JointRequest(r.robot.start.pose, r.robot.scenario.hold)
+        self._prepare(r, r.robot.step(req))
+        self._schedule_falls(r)
+        r.physics_s = max(time.monotonic() - a, 0.98 * r.physics_s)
 
     def _step(self, r: _Robot) -> None:
         req = r.request
@@ -337,6 +370,13 @@ class SimulatorService:
                     for r in self.robots.values():
                         self._step(r)
                     continue
+                if self.pipeline:
+                    self._pipelined_tick(next_tick, t0)
+                    self.ticks += 1
+                    next_tick += FRAME_SECONDS
+                    if time.monotonic() > next_tick + 0.5:
+                        next_tick = self._phase(time.monotonic() + FRAME_SECONDS)
+                    continue
                 # real time: sleep to the tick, then step everyone
                 delay = next_tick - time.monotonic()
                 if delay > 0:
@@ -364,8 +404,37 @@ class SimulatorService:
                 r.robot.close()
         return self.stats()
 
+    def _pipelined_tick(self, tick: float, t0: float) -> None:
+        """Send every robot's prepared frame at the tick, let the answers come in while the GIL
+        is free, then step each robot's physics for the next tick with the request that was in
+        by this one. Request k is queued at step k+1 as without the pipeline, and the actuators'
+        pipeline is one frame shorter (`shorten_pipeline`), so the robot is the same robot with the
+        same delay; the controller gets the whole frame to answer, not the frame minus the physics."""
+        delay = tick - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        slot_end = tick + FRAME_SECONDS
+        for r in self.robots.values():
+            if r.frames > 1 and not r.answered.is_set():
+                _count_loss(r, "missed", t0)
+            r.apply = r.request
+            self._send(r)
+            if time.monotonic() > slot_end:
+                _count_loss(r, "late", t0)
+        physics = sum(r.physics_s for r in self.robots.values()) + PIPELINE_MARGIN_S
+        for r in self.robots.values():
+            left = slot_end - physics - time.monotonic()
+            if left > 0:
+                r.answered.wait(left)
+        self._apply_commands()
+        for r in self.robots.values():
+            if r.pending is None:  # not reset by a command just now
+                self._compute(r)
+        if time.monotonic() > slot_end:
+            self.tick_late += 1
+
     def stats(self) -> dict:
-        out = {"mode": self.mode, "robots": {}, "drops": self.drops.to_dict(), "ticks": self.ticks,
+        out = {"mode": self.mode, "pipeline": self.pipeline, "robots": {}, "drops": self.drops.to_dict(), "ticks": self.ticks,
                "late_ticks": self.tick_late}
         all_lat = []
         for r in self.robots.values():
@@ -390,6 +459,16 @@ class SimulatorService:
         out["lost_share"] = round(lost / frames, 6) if frames else None
         out["latency_ms"] = _pct(all_lat)
         return out
+
+
+PIPELINE_MARGIN_S = 0.001  # the wait for answers ends this long before the physics must start
+
+
+def shorten_pipeline(robot) -> None:
+    """One entry less in the actuators' request pipeline: the pipelined service queues each
+    request one physics step later than the step loop does (frame k+1 is stepped before request
+    k is in), so with one entry less every request still acts at the same frame."""
+    robot.sim.act.queue.popleft()
 
 
 def _send_time(sample, t_frame: int, t_now: int) -> int | None:
@@ -466,6 +545,9 @@ def main(argv=None) -> int:
     ap.add_argument("--truth-detail", action="store_true", help="add the true CoM_foot to the truth (figure 6.1)")
     ap.add_argument("--lockstep-timeout", type=float, default=2.0)
     ap.add_argument("--stats", metavar="FILE", help="write the counters and latencies here at exit")
+    ap.add_argument("--no-pipeline", action="store_true",
+                    help="(realtime) step each frame's physics at its tick and send it after, as before: the "
+                         "controller then has the frame minus the physics to answer (for comparison)")
     ap.add_argument("--shard", default="0/1", metavar="I/K",
                     help="simulate only robots I, I+K, I+2K, ... of --robots (K processes share the robots)")
     args = ap.parse_args(argv)
@@ -485,7 +567,8 @@ def main(argv=None) -> int:
         print(f"sim-service: {e}", file=sys.stderr)
         return 2
     svc = SimulatorService(session, specs, Keys(args.prefix), args.mode, fs, args.seed, args.lockstep_timeout,
-                           truth_detail=args.truth_detail, shard=shard)
+                           truth_detail=args.truth_detail, shard=shard,
+                           pipeline=False if args.no_pipeline or args.mode != "realtime" else None)
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: svc.stop.set())
     try:

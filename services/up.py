@@ -149,7 +149,8 @@ class System:
 def build(robots: int, out: Path, port: int | None = None, scenario: str | None = None, falls: str = "random",
           rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
           monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
-          controllers: bool = True, prefix: str = "", truth_detail: bool = True, sim_processes: int = 1) -> System:
+          controllers: bool = True, prefix: str = "", truth_detail: bool = True, sim_processes: int = 1,
+          pipeline: bool = True) -> System:
     """The services of `robots` robots. `sim_processes` > 1 splits the robots over that many
     simulator processes (robot i in process i mod K), each stepping its own robots' worlds: the
     physics of different processes then runs on different cores, which one process with the GIL
@@ -162,6 +163,8 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
         sim_args += ["--scenario", scenario]
     if truth_detail:
         sim_args.append("--truth-detail")
+    if not pipeline:
+        sim_args.append("--no-pipeline")
     for name, shard in _sim_names(sim_processes):
         system.add(name, "services.simulator_service", sim_args + ["--shard", shard, "--stats", str(out / f"{name}_stats.json")])
     if controllers:

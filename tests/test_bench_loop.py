@@ -9,7 +9,7 @@ def test_capacity_stops_at_the_first_run_that_misses_the_target(monkeypatch):
     shares = {1: 0.0, 2: 0.0004, 3: 0.02, 4: 0.0}
     calls = []
 
-    def fake_run(robots, seconds, seed=0, sim_processes=1):
+    def fake_run(robots, seconds, seed=0, sim_processes=1, pipeline=True):
         calls.append((robots, sim_processes))
         return {"robots": robots, "sim_processes": sim_processes, "frames": 100 * robots, "seconds": seconds,
                 "latency_ms": {"p50": 1.0, "p99": 2.0}, "late_frames": 0, "missed_requests": 0, "lost_frames": 0,
