@@ -370,27 +370,8 @@ class SimulatorService:
                     for r in self.robots.values():
                         self._step(r)
                     continue
-                if self.pipeline:
-                    self._pipelined_tick(next_tick, t0)
-                    self.ticks += 1
-                    next_tick += FRAME_SECONDS
-                    if time.monotonic() > next_tick + 0.5:
-                        next_tick = self._phase(time.monotonic() + FRAME_SECONDS)
-                    continue
-                # real time: sleep to the tick, then step everyone
-                delay = next_tick - time.monotonic()
-                if delay > 0:
-                    time.sleep(delay)
-                slot_end = next_tick + FRAME_SECONDS
-                for r in self.robots.values():
-                    if r.frames > 1 and not r.answered.is_set():
-                        _count_loss(r, "missed", t0)
-                    self._step(r)
-                    if time.monotonic() > slot_end:
-                        _count_loss(r, "late", t0)
+                (self._pipelined_tick if self.pipeline else self._stepwise_tick)(next_tick, t0)
                 self.ticks += 1
-                if time.monotonic() > slot_end:
-                    self.tick_late += 1
                 next_tick += FRAME_SECONDS
                 if time.monotonic() > next_tick + 0.5:  # far behind (a stall): re-anchor, don't burst
                     next_tick = self._phase(time.monotonic() + FRAME_SECONDS)
@@ -404,16 +385,26 @@ class SimulatorService:
                 r.robot.close()
         return self.stats()
 
+    def _stepwise_tick(self, tick: float, t0: float) -> None:
+        """`--no-pipeline`: sleep to the tick, then step every robot with the newest request it
+        holds and send its frame (the controller answers in the frame minus the physics)."""
+        slot_end = _sleep_to(tick)
+        for r in self.robots.values():
+            if r.frames > 1 and not r.answered.is_set():
+                _count_loss(r, "missed", t0)
+            self._step(r)
+            if time.monotonic() > slot_end:
+                _count_loss(r, "late", t0)
+        if time.monotonic() > slot_end:
+            self.tick_late += 1
+
     def _pipelined_tick(self, tick: float, t0: float) -> None:
         """Send every robot's prepared frame at the tick, let the answers come in while the GIL
         is free, then step each robot's physics for the next tick with the request that was in
         by this one. Request k is queued at step k+1 as without the pipeline, and the actuators'
         pipeline is one frame shorter (`shorten_pipeline`), so the robot is the same robot with the
         same delay; the controller gets the whole frame to answer, not the frame minus the physics."""
-        delay = tick - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        slot_end = tick + FRAME_SECONDS
+        slot_end = _sleep_to(tick)
         for r in self.robots.values():
             if r.frames > 1 and not r.answered.is_set():
                 _count_loss(r, "missed", t0)
@@ -459,6 +450,14 @@ class SimulatorService:
         out["lost_share"] = round(lost / frames, 6) if frames else None
         out["latency_ms"] = _pct(all_lat)
         return out
+
+
+def _sleep_to(tick: float) -> float:
+    """Sleep until the tick (monotonic clock); the end of its 10 ms slot."""
+    delay = tick - time.monotonic()
+    if delay > 0:
+        time.sleep(delay)
+    return tick + FRAME_SECONDS
 
 
 PIPELINE_MARGIN_S = 0.001  # the wait for answers ends this long before the physics must start

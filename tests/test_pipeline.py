@@ -61,3 +61,13 @@ def test_without_the_shorter_pipeline_it_would_be_a_slower_robot():
     spec = TrialSpec(scenario="back", seed=3)
     a, b = _stepwise(spec), _pipelined(spec, shorten=False)
     assert any(wire.encode("sensor_frame", x) != wire.encode("sensor_frame", y) for x, y in zip(a, b))
+
+
+def test_real_time_is_pipelined_by_default_and_lockstep_never():
+    from services.simulator_service import SimulatorService
+
+    assert SimulatorService(None, {}, mode="realtime").pipeline
+    assert not SimulatorService(None, {}, mode="realtime", pipeline=False).pipeline
+    assert not SimulatorService(None, {}, mode="lockstep").pipeline
+    with pytest.raises(ValueError, match="real-time mode only"):
+        SimulatorService(None, {}, mode="lockstep", pipeline=True)
