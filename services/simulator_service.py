@@ -8,10 +8,14 @@ back or pushed one at a time. The price is that robots never touch each other; g
 happen where a robot fell, and the rules' "disturbed" case is produced by pushes instead.
 
 Modes:
-- **realtime**: a 100 Hz tick against the monotonic clock. Each tick steps every robot with the
-  newest request it has and publishes its frame and truth. A frame is *late* when it is published
-  after the end of its 10 ms slot, or when its controller's answer had not arrived by the next
-  tick (`missed_requests`); both are counted, per robot.
+- **realtime**: a 100 Hz tick against the monotonic clock. Each tick sends every robot's prepared
+  frame and truth, waits while the answers come in, then steps each robot's next frame with the
+  newest request it had at the tick (pipelined; the actuators' request pipeline is one entry
+  shorter, so every request acts at the same frame as in lockstep: `_pipelined_tick`). With
+  `--no-pipeline` each tick steps and then sends, and the controller's time to answer is the frame
+  minus the physics. A frame is *late* when it is published after the end of its 10 ms slot, or
+  when its controller's answer had not arrived by the next tick (`missed_requests`); both are
+  counted, per robot.
 - **lockstep**: frame k+1 is simulated only once the request answering frame k (its `frame`
   echo) has arrived; after `lockstep_timeout` the frame counts a miss and the last request runs.
   While it waits the frame is republished every 100 ms, so a controller that starts late finds it.
