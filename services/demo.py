@@ -52,8 +52,9 @@ def main(args=None) -> int:
     print(f"demo: loop latency p50 {lat.get('p50')} ms, p99 {lat.get('p99')} ms, max {lat.get('max')} ms; "
           f"late frames {loop.get('late_frames')}, missed requests {loop.get('missed_requests')} of {loop.get('frames')} "
           f"(frames lost either way: {loop.get('lost_frames')})")
-    if up.format_cpu(summary.get("cpu")):
-        print(f"demo: CPU, share of a core: {up.format_cpu(summary['cpu'])}")
+    cpu = up.format_cpu(summary.get("cpu"))
+    if cpu:
+        print(f"demo: CPU, share of a core: {cpu}")
     if summary["restarts"]:
         print(f"demo: restarted services: {summary['restarts']}")
     if summary.get("recording"):

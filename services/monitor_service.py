@@ -21,9 +21,9 @@ import math
 import sys
 import threading
 import time
-from pathlib import Path
 from collections import deque
 from dataclasses import dataclass, field
+from pathlib import Path
 
 from .bus import session as zs
 from .bus import wire

@@ -90,8 +90,12 @@ class System:
     prefix: str = ""
     services: list[Service] = field(default_factory=list)
     max_restarts: int = 3
-    refused: list = field(default_factory=list)  # services that exited with USAGE_EXIT, not restarted
     stopping: bool = False
+
+    @property
+    def refused(self) -> list[str]:
+        """The services that exited with USAGE_EXIT and were not restarted."""
+        return [s.name for s in self.services if s.refused]
 
     @property
     def endpoint(self) -> str:
@@ -125,9 +129,7 @@ class System:
             if rc is None or self.stopping:
                 continue
             if rc == USAGE_EXIT:  # it refused its arguments (a port in use, a bad path): it would again
-                if not s.refused:
-                    s.refused = True
-                    self.refused.append(s.name)
+                s.refused = True
                 continue
             if rc != 0 and s.restarts < self.max_restarts:
                 s.restarts += 1
@@ -300,7 +302,7 @@ def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> d
         "controllers": {s.name: load(f"{s.name}_stats.json") for s in system.services if s.name.startswith("ctl-")},
         "dropped_messages": {"sim": (sim.get("drops") or {}).get("dropped"), "supervisor": sup.get("dropped")},
         "restarts": {s.name: s.restarts for s in system.services if s.restarts},
-        "refused": [s.name for s in system.services if s.refused],
+        "refused": system.refused,
         "cpu": cpu.summary() if cpu is not None else None,
         "recording": str(out / "recording.mcap") if (out / "recording.mcap").exists() else None,
     }
@@ -318,6 +320,7 @@ def run(system: System, duration: float | None, quiet: bool = False) -> dict:
 
     old = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
     t0 = time.monotonic()
+    reported: set[str] = set()
     try:
         system.start()
         while not stop["flag"] and (duration is None or time.monotonic() - t0 < duration):
@@ -327,9 +330,11 @@ def run(system: System, duration: float | None, quiet: bool = False) -> dict:
             for name in system.watch():
                 if not quiet:
                     print(f"up: {name} exited unexpectedly; restarted", flush=True)
-            while system.refused and not quiet:
-                print(f"up: {system.refused.pop(0)} refused its arguments (exit {USAGE_EXIT}, its error above "
-                      f"or in its log); not restarted", flush=True)
+            for name in set(system.refused) - reported:
+                reported.add(name)
+                if not quiet:
+                    print(f"up: {name} refused its arguments (exit {USAGE_EXIT}, its error above "
+                          f"or in its log); not restarted", flush=True)
     finally:
         cpu.end(system)
         system.stop()
