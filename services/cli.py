@@ -542,6 +542,9 @@ def cmd_up(args) -> int:
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
     print(json.dumps({k: summary[k] for k in ("robots", "loop", "restarts", "recording", "cpu")}, indent=1))
+    hint = up.overload_hint(summary)
+    if hint:
+        print(f"up: {hint}")
     _write_json(args.json, summary)
     return 0
 

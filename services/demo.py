@@ -55,6 +55,9 @@ def main(args=None) -> int:
     cpu = up.format_cpu(summary.get("cpu"))
     if cpu:
         print(f"demo: CPU, share of a core: {cpu}")
+    hint = up.overload_hint(summary)
+    if hint:
+        print(f"demo: {hint}")
     if summary["restarts"]:
         print(f"demo: restarted services: {summary['restarts']}")
     if summary.get("recording"):

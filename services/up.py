@@ -308,6 +308,26 @@ def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> d
     }
 
 
+LOST_HINT_SHARE = 0.01  # a real-time run that lost this share of frames or more says why and what to do
+
+
+def overload_hint(summary: dict) -> str | None:
+    """One line when a real-time run lost 1 % of its frames or more: the machine did not keep up
+    (with how busy its cores were), what that does to the trials, and what to run instead. None
+    for a run that kept up, or in lockstep (where no frame is lost to time)."""
+    loop = summary.get("loop") or {}
+    share = loop.get("lost_share")
+    if loop.get("mode") == "lockstep" or share is None or share < LOST_HINT_SHARE:
+        return None
+    cpu = summary.get("cpu") or {}
+    busy = (f" with {cpu['total_cores']:.2f} of {cpu['cores']} cores busy"
+            if cpu.get("total_cores") is not None and cpu.get("cores") else "")
+    return (f"{100 * share:.1f} % of the frames were lost: this machine did not keep up in real time{busy}. "
+            f"A lost frame was sent late or answered too late, and the robot ran on the request before "
+            f"(as a NAO's DCM keeps its last command); the get-ups are still judged from ground truth. For trials unaffected by the "
+            f"machine use --mode lockstep; for real time, fewer robots or more --sim-processes")
+
+
 CPU_FROM_S = 5.0  # the services load and connect first; their CPU is counted from then on
 
 

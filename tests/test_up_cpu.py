@@ -63,3 +63,15 @@ def test_bench_loop_headline_names_the_figures_of_its_json():
     assert "p50 1.5 / p99 5.2 ms" in line and "lost 29 (0.72 %)" in line
     assert line.endswith("CPU sim-1 0.42, ctl-r1 0.12; 0.54 of 2 cores over 18 s")
     assert "CPU" not in headline(dict(out, cpu=None))
+
+
+def test_a_run_that_lost_frames_says_why_and_what_to_run_instead():
+    cpu = {"total_cores": 1.68, "cores": 2, "window_s": 55.0, "share_of_a_core": {"sim-1": 0.5}}
+    lossy = {"loop": {"mode": "realtime", "lost_share": 0.219}, "cpu": cpu}
+    hint = up.overload_hint(lossy)
+    assert hint.startswith("21.9 % of the frames were lost") and "1.68 of 2 cores busy" in hint
+    assert "--mode lockstep" in hint and "\n" not in hint
+    assert up.overload_hint({"loop": {"mode": "realtime", "lost_share": 0.003}, "cpu": cpu}) is None, "below 1 %: silent"
+    assert up.overload_hint({"loop": {"mode": "lockstep", "lost_share": 0.5}}) is None, "lockstep loses no frame to time"
+    assert up.overload_hint({"loop": {"mode": "realtime", "lost_share": None}}) is None, "no simulator stats"
+    assert "cores busy" not in up.overload_hint({"loop": {"mode": "realtime", "lost_share": 0.05}, "cpu": None})
