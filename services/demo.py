@@ -43,7 +43,7 @@ def main(args=None) -> int:
     ok = True
     print("\ndemo: per robot (judged by the supervisor from the simulator's ground truth)")
     for name, r in summary["robots"].items():
-        print(f"  {name}: falls {r['falls']}, get-ups {r['getups']}, stood {r['successes']}, "
+        print(f"  {name}: falls {r['falls']}, get-ups {r['getups']}, stood {r['successes']}; {_attempts(r)}; "
               f"times to start {r['times_to_start_s']} s, to stand {r['times_to_stand_s']} s, "
               f"penalties {len(r['penalties'])}{_open_fall(r.get('state'))}")
         ok &= r["successes"] >= 1
@@ -71,6 +71,14 @@ def main(args=None) -> int:
         print("demo: the supervisor reported no robots")
         return 1
     return 0 if ok else 1
+
+
+def _attempts(r: dict) -> str:
+    """Per attempt as well as per get-up: a retry that hides a failed attempt is still a failure."""
+    if r.get("attempts_finished") is None:
+        return "attempts not reported"
+    return (f"attempts {r['attempts_stood']}/{r['attempts_finished']} stood"
+            f" ({r['first_attempt_successes']} on the first)")
 
 
 def _open_fall(state: str | None) -> str:

@@ -41,6 +41,37 @@ def _rest_detector() -> falls.RestDetector:
 
 
 @dataclass
+class AttemptTally:
+    """The attempts of every get-up, from the referee's events: what a campaign reports per
+    attempt (a retry that hides a failed attempt is still a failure), for the live system.
+
+    An attempt is `stood` when the referee saw the robot stand during it (ground truth), failed
+    when the controller began another one or the fall ended otherwise (a removal), and open
+    while the run ended in it: an open attempt counts neither way."""
+
+    falls: list = field(default_factory=list)  # per fall: [attempts begun, the attempt that stood, or None]
+
+    def event(self, kind: str) -> None:
+        if kind == "fall":
+            self.falls.append([0, None])
+        elif kind == "attempt" and self.falls:
+            self.falls[-1][0] += 1
+        elif kind == "stood" and self.falls and self.falls[-1][1] is None:
+            self.falls[-1][1] = self.falls[-1][0]  # 0: it stood without getting up (no attempt to count)
+
+    def summary(self, open_fall: bool) -> dict:
+        """`open_fall`: the run ended while the robot was still down or getting up; its last
+        attempt is open, the ones before it in that fall failed."""
+        begun = sum(n for n, _ in self.falls)
+        open_attempts = 1 if open_fall and self.falls and self.falls[-1][1] is None and self.falls[-1][0] else 0
+        finished = begun - open_attempts
+        stood = sum(1 for _, k in self.falls if k)
+        return {"attempts": begun, "attempts_finished": finished, "attempts_stood": stood,
+                "per_attempt_rate": round(stood / finished, 4) if finished else None,
+                "first_attempt_successes": sum(1 for _, k in self.falls if k == 1)}
+
+
+@dataclass
 class _Robot:
     name: str
     offset: float = 0.0
@@ -55,6 +86,7 @@ class _Robot:
     imu_delays: list = field(default_factory=list)
     controller_lost: int = 0
     last_frame: int = -1
+    tally: AttemptTally = field(default_factory=AttemptTally)
 
 
 class SupervisorService:
@@ -192,6 +224,8 @@ class SupervisorService:
     def _emit(self, robot: str, ev: R.Event) -> None:
         msg = SupervisorEvent(robot, max(0.0, ev.time), ev.kind, ev.detail, ev.penalty_s)
         self.events.append(msg.to_dict())
+        if robot in self.robots:
+            self.robots[robot].tally.event(ev.kind)
         pub = self._pubs.get(robot)
         if pub is None:
             pub = self._pubs[robot] = self.session.declare_publisher(self.keys.events(robot))
@@ -216,6 +250,7 @@ class SupervisorService:
                 s = self.referee.record(name).summary()
                 s["imu_fall_detection_delay_s"] = [round(d, 2) for d in r.imu_delays]
                 s["controller_lost"] = r.controller_lost
+                s.update(r.tally.summary(open_fall=s.get("state") in ("fallen", "getting_up")))
                 robots[name] = s
             return {"rules": self.referee.rules.name, "team_penalties": self.referee.team_penalties,
                     "robots": robots, "events": len(self.events), **self.drops.to_dict()}

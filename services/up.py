@@ -322,10 +322,13 @@ def overload_hint(summary: dict) -> str | None:
     cpu = summary.get("cpu") or {}
     busy = (f" with {cpu['total_cores']:.2f} of {cpu['cores']} cores busy"
             if cpu.get("total_cores") is not None and cpu.get("cores") else "")
+    robots = len(loop.get("per_robot") or {})
+    more = (" or more --sim-processes" if robots and (loop.get("sim_processes") or 1) < min(robots, os.cpu_count() or 1)
+            else "")
     return (f"{100 * share:.1f} % of the frames were lost: this machine did not keep up in real time{busy}. "
             f"A lost frame was sent late or answered too late, and the robot ran on the request before "
-            f"(as a NAO's DCM keeps its last command); the get-ups are still judged from ground truth. For trials unaffected by the "
-            f"machine use --mode lockstep; for real time, fewer robots or more --sim-processes")
+            f"(as a NAO's DCM keeps its last command); the get-ups are still judged from ground truth. "
+            f"For trials the machine cannot touch use --mode lockstep; for real time, fewer robots{more}")
 
 
 CPU_FROM_S = 5.0  # the services load and connect first; their CPU is counted from then on

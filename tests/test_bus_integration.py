@@ -418,7 +418,9 @@ def test_up_stops_cleanly_on_ctrl_c_and_writes_its_summary(tmp_path):
     text, _ = p.communicate(timeout=60)
     assert p.returncode == 0, text
     data = __import__("json").loads(summary.read_text())
-    assert data["robots"]["r1"]["falls"] >= 1 and data["loop"]["frames"] > 100
+    r1 = data["robots"]["r1"]
+    assert r1["falls"] >= 1 and data["loop"]["frames"] > 100
+    assert 0 <= r1["attempts_stood"] <= r1["attempts_finished"] <= r1["attempts"], "attempts reported per attempt"
     assert data["seconds"] < 60, "stopped on Ctrl-C, not at --duration"
     left = subprocess.run(["pgrep", "-f", str(out)], capture_output=True, text=True).stdout.split()
     assert not left, f"processes left: {left}"

@@ -2,6 +2,7 @@
 process took the cores (Linux /proc)."""
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import time
@@ -71,6 +72,11 @@ def test_a_run_that_lost_frames_says_why_and_what_to_run_instead():
     hint = up.overload_hint(lossy)
     assert hint.startswith("21.9 % of the frames were lost") and "1.68 of 2 cores busy" in hint
     assert "--mode lockstep" in hint and "\n" not in hint
+    assert "--sim-processes" not in hint, "no robots listed: nothing to spread"
+    two = {"loop": {"mode": "realtime", "lost_share": 0.05, "sim_processes": 1, "per_robot": {"r1": {}, "r2": {}}}}
+    assert ("more --sim-processes" in up.overload_hint(two)) == ((os.cpu_count() or 1) >= 2)
+    two["loop"]["sim_processes"] = 2
+    assert "--sim-processes" not in up.overload_hint(two), "already one process per robot"
     assert up.overload_hint({"loop": {"mode": "realtime", "lost_share": 0.003}, "cpu": cpu}) is None, "below 1 %: silent"
     assert up.overload_hint({"loop": {"mode": "lockstep", "lost_share": 0.5}}) is None, "lockstep loses no frame to time"
     assert up.overload_hint({"loop": {"mode": "realtime", "lost_share": None}}) is None, "no simulator stats"

@@ -1,0 +1,36 @@
+"""The supervisor's attempt tally: per attempt as well as per get-up, for the live system."""
+from __future__ import annotations
+
+from services.supervisor_service import AttemptTally
+
+
+def tally(*kinds: str) -> AttemptTally:
+    t = AttemptTally()
+    for k in kinds:
+        t.event(k)
+    return t
+
+
+def test_a_retry_that_stood_still_counts_its_failed_first_attempt():
+    t = tally("fall", "attempt", "stood", "fall", "attempt", "attempt", "stood")
+    s = t.summary(open_fall=False)
+    assert (s["attempts"], s["attempts_finished"], s["attempts_stood"]) == (3, 3, 2)
+    assert s["per_attempt_rate"] == round(2 / 3, 4) and s["first_attempt_successes"] == 1
+
+
+def test_a_removal_after_two_failed_attempts_counts_both_as_failed():
+    s = tally("fall", "attempt", "attempt", "penalty").summary(open_fall=False)
+    assert (s["attempts_finished"], s["attempts_stood"], s["per_attempt_rate"]) == (2, 0, 0.0)
+
+
+def test_the_attempt_a_run_ended_in_counts_neither_way_the_ones_before_it_failed():
+    t = tally("fall", "attempt", "stood", "fall", "attempt", "attempt")
+    s = t.summary(open_fall=True)
+    assert (s["attempts"], s["attempts_finished"], s["attempts_stood"]) == (3, 2, 1)
+    assert s["per_attempt_rate"] == 0.5
+    assert tally("fall").summary(open_fall=True)["per_attempt_rate"] is None, "down, no attempt yet"
+
+
+def test_a_robot_that_stood_without_getting_up_adds_no_attempt():
+    s = tally("fall", "stood", "fall", "attempt", "stood").summary(open_fall=False)
+    assert (s["attempts"], s["attempts_stood"], s["per_attempt_rate"], s["first_attempt_successes"]) == (1, 1, 1.0, 1)
