@@ -9,6 +9,9 @@
   ws://<monitor host>:<port>, and every topic appears as /nao/<robot>/<topic> with its schema.
 - Every topic recorded to an MCAP file (`--record FILE`), JSON-encoded with its JSON Schema, which
   Foxglove opens and `nao-getup plot RECORDING` turns into figure 6.1.
+- Each robot as a 3D scene, live and in the recording: `/nao/<robot>/scene` (foxglove.SceneUpdate,
+  25 Hz; services/scene.py) holds the robot's collision primitives placed from the measured joint
+  angles on the true torso pose, so Foxglove's 3D panel shows the get-up as the simulator steps it.
 
 Every message is checked on decode like everywhere else; a bad one is dropped and counted.
 """
@@ -66,6 +69,10 @@ class _Row:
     referee: str = "-"
     frame_sent: dict = field(default_factory=dict)  # frame -> send ns
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=200))
+    q: object = None  # the last sensor frame's joint angles, for the 3D scene
+
+
+SCENE_EVERY = 4  # frames: the 3D scene at 25 Hz, smooth to the eye at a quarter of the cost
 
 
 class MonitorService:
@@ -84,6 +91,7 @@ class MonitorService:
         self.server = None
         self.writer = None
         self.channels: dict[str, object] = {}
+        self._scene = None
         self._decl = []
 
     def open_outputs(self) -> None:
@@ -158,7 +166,28 @@ class MonitorService:
         with self.lock:
             self._update(robot, topic, msg, att)
         if self.writer is not None or self.server is not None:
-            self._channel(key, kind).log(_json(d), log_time=time.time_ns())
+            now = time.time_ns()
+            self._channel(key, kind).log(_json(d), log_time=now)
+            if topic == "truth" and robot is not None and msg.frame % SCENE_EVERY == 0:
+                self._log_scene(key, robot, msg, now)
+
+    def _log_scene(self, truth_key: str, robot: str, gt, now: int) -> None:
+        """The robot's 3D scene from its last joint angles and this truth's torso pose."""
+        row = self.rows.get(robot)
+        if row is None or row.q is None:
+            return
+        from foxglove.channels import SceneUpdateChannel
+
+        from .scene import RobotScene, scene_update
+
+        if self._scene is None:
+            self._scene = RobotScene()
+        key = truth_key.rsplit("/", 1)[0] + "/scene"
+        ch = self.channels.get(key)
+        if ch is None:
+            ch = self.channels[key] = SceneUpdateChannel("/" + key)
+        prims = self._scene.primitives(row.q, gt.torso_position, gt.torso_quaternion)
+        ch.log(scene_update(robot, prims, now), log_time=now)
 
     def _update(self, robot, topic, msg, att) -> None:
         if topic == "referee/state":
@@ -170,6 +199,8 @@ class MonitorService:
         if robot is None:
             return
         row = self.rows.setdefault(robot, _Row())
+        if topic == "sensors":
+            row.q = msg.q
         if topic == "sensors" and att is not None:
             row.frame_sent[msg.frame] = att[1]
             row.frame_sent.pop(msg.frame - 100, None)

@@ -32,8 +32,8 @@ def read(path: str | Path, robot: str) -> list[dict]:
     base = f"/nao/{robot}/"  # after the deployment's prefix, if any
     with open(path, "rb") as f:
         for _schema, channel, message in make_reader(f).iter_messages(log_time_order=True):
-            if base not in channel.topic:
-                continue
+            if base not in channel.topic or channel.message_encoding != "json":
+                continue  # another robot's, or the 3D scene (Foxglove's protobuf schema)
             kind = channel.topic.split(base, 1)[1]
             d = json.loads(message.data)
             frame = d.get("frame", -1)

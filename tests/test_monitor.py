@@ -172,3 +172,48 @@ def test_outputs_that_cannot_open_are_one_line_errors_before_anything_is_subscri
         assert second._decl == [], "nothing subscribed"
     finally:
         first.close()
+
+
+def test_the_recording_holds_each_robots_3d_scene_and_the_plot_reader_skips_it(bus, tmp_path):
+    """Sensor frames and truth of a real (in-process) robot over the bus: the monitor records a
+    foxglove.SceneUpdate every 4th truth frame, placed from the frame's joint angles, and
+    `recording.read` still reads the robot's JSON topics beside it."""
+    from mcap.reader import make_reader
+
+    from services import recording
+    from services.robot import SimRobot
+    from services.scene import RobotScene
+    from services.sim.factory import TrialSpec
+
+    mon_session, pub_session = bus
+    rec = tmp_path / "s.mcap"
+    mon = MonitorService(mon_session, K, record=str(rec))
+    mon.start()
+    sensors, truth = pub_session.declare_publisher(K.sensors("r1")), pub_session.declare_publisher(K.truth("r1"))
+    robot = SimRobot()
+    frame = robot.reset(TrialSpec(scenario="back", seed=1))
+    from getup_core.messages import JointRequest
+    hold = JointRequest(robot.start.pose, robot.scenario.hold)
+    sent = []
+    try:
+        time.sleep(0.5)
+        for k in range(40):
+            gt = robot.truth()
+            sensors.put(wire.encode("sensor_frame", frame), attachment=wire.attachment(k))
+            time.sleep(0.005)
+            truth.put(wire.encode("ground_truth", gt), attachment=wire.attachment(k))
+            sent.append((frame, gt))
+            time.sleep(0.01)
+            frame = robot.step(hold)
+        time.sleep(0.5)
+    finally:
+        robot.close()
+        mon.close()
+    with open(rec, "rb") as f:
+        scenes = [(c.message_encoding, s.name) for s, c, m in make_reader(f).iter_messages() if c.topic == "/nao/r1/scene"]
+    with_truth = [gt.frame for _, gt in sent if gt.frame % 4 == 0]
+    assert scenes and set(scenes) == {("protobuf", "foxglove.SceneUpdate")}
+    assert len(with_truth) - 2 <= len(scenes) <= len(with_truth), "one scene per 4th truth frame"
+    lives = recording.read(rec, "r1")
+    assert sum(len(life) for life in lives) >= 30 and all("scene" not in v for life in lives for v in life.values())
+    assert len(RobotScene().primitives(sent[-1][0].q, sent[-1][1].torso_position, sent[-1][1].torso_quaternion)) >= 15
