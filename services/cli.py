@@ -537,7 +537,8 @@ def cmd_up(args) -> int:
     system = up.build(args.robots, Path(args.out), port=args.port, scenario=args.scenario, falls=args.falls,
                       rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
                       monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
-                      prefix=args.prefix, sim_processes=args.sim_processes, pipeline=not args.no_pipeline)
+                      prefix=args.prefix, sim_processes=args.sim_processes, pipeline=not args.no_pipeline,
+                      ablate=_options(args).ablate)
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
@@ -708,6 +709,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/up", help="logs, counters and the recording go here")
     p.add_argument("--no-monitor", action="store_true", help="no terminal table")
     p.add_argument("--no-record", action="store_true", help="no MCAP recording")
+    p.add_argument("--ablate", action="append", default=[],
+                   help="the controllers without these methods: balancer,compensation,conditions (any subset)")
     p.add_argument("--foxglove-port", type=int, default=None, help="serve the live topics to Foxglove on this port")
     p.add_argument("--sim-processes", type=int, default=1, metavar="K",
                    help="split the robots over K simulator processes (default 1: one process for all)")

@@ -45,30 +45,39 @@ class AttemptTally:
     """The attempts of every get-up, from the referee's events: what a campaign reports per
     attempt (a retry that hides a failed attempt is still a failure), for the live system.
 
-    An attempt is `stood` when the referee saw the robot stand during it (ground truth), failed
-    when the controller began another one or the fall ended otherwise (a removal), and open
-    while the run ended in it: an open attempt counts neither way."""
+    An attempt is `stood` when the referee saw the robot stand during it (ground truth) and failed
+    when the controller began another one or the referee counted it failed at a removal. One the
+    removal cut short (begun in the same step as the penalty), or the run ended in, counts
+    neither way."""
 
-    falls: list = field(default_factory=list)  # per fall: [attempts begun, the attempt that stood, or None]
+    falls: list = field(default_factory=list)  # per fall: [attempts begun, the one that stood or None, not judged]
 
-    def event(self, kind: str) -> None:
+    def event(self, kind: str, failed: int | None = None) -> None:
+        """A referee event; for a penalty, `failed`: the attempts the referee counted failed."""
         if kind == "fall":
-            self.falls.append([0, None])
-        elif kind == "attempt" and self.falls:
+            self.falls.append([0, None, 0])
+        elif not self.falls:
+            return
+        elif kind == "attempt":
             self.falls[-1][0] += 1
-        elif kind == "stood" and self.falls and self.falls[-1][1] is None:
+        elif kind == "stood" and self.falls[-1][1] is None:
             self.falls[-1][1] = self.falls[-1][0]  # 0: it stood without getting up (no attempt to count)
+        elif kind == "penalty" and self.falls[-1][1] is None and failed is not None:
+            self.falls[-1][2] = max(0, self.falls[-1][0] - failed)
 
     def summary(self, open_fall: bool) -> dict:
         """`open_fall`: the run ended while the robot was still down or getting up; its last
         attempt is open, the ones before it in that fall failed."""
-        begun = sum(n for n, _ in self.falls)
-        open_attempts = 1 if open_fall and self.falls and self.falls[-1][1] is None and self.falls[-1][0] else 0
-        finished = begun - open_attempts
-        stood = sum(1 for _, k in self.falls if k)
+        begun = sum(n for n, _, _ in self.falls)
+        unjudged = sum(u for _, _, u in self.falls)
+        last = self.falls[-1] if self.falls else None
+        if open_fall and last is not None and last[1] is None and last[0] and not last[2]:
+            unjudged += 1
+        finished = begun - unjudged
+        stood = sum(1 for _, k, _ in self.falls if k)
         return {"attempts": begun, "attempts_finished": finished, "attempts_stood": stood,
                 "per_attempt_rate": round(stood / finished, 4) if finished else None,
-                "first_attempt_successes": sum(1 for _, k in self.falls if k == 1)}
+                "first_attempt_successes": sum(1 for _, k, _ in self.falls if k == 1)}
 
 
 @dataclass
@@ -225,7 +234,8 @@ class SupervisorService:
         msg = SupervisorEvent(robot, max(0.0, ev.time), ev.kind, ev.detail, ev.penalty_s)
         self.events.append(msg.to_dict())
         if robot in self.robots:
-            self.robots[robot].tally.event(ev.kind)
+            failed = self.referee.record(robot).failed if ev.kind == "penalty" else None
+            self.robots[robot].tally.event(ev.kind, failed)
         pub = self._pubs.get(robot)
         if pub is None:
             pub = self._pubs[robot] = self.session.declare_publisher(self.keys.events(robot))

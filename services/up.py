@@ -152,7 +152,7 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
           rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
           monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
           controllers: bool = True, prefix: str = "", truth_detail: bool = True, sim_processes: int = 1,
-          pipeline: bool = True) -> System:
+          pipeline: bool = True, ablate: tuple[str, ...] = ()) -> System:
     """The services of `robots` robots. `sim_processes` > 1 splits the robots over that many
     simulator processes (robot i in process i mod K), each stepping its own robots' worlds: the
     physics of different processes then runs on different cores, which one process with the GIL
@@ -172,7 +172,8 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
     if controllers:
         for i in range(robots):
             r = f"r{i + 1}"
-            system.add(f"ctl-{r}", "services.controller_service", ["--robot", r, "--stats", str(out / f"ctl-{r}_stats.json")])
+            args = ["--robot", r, "--stats", str(out / f"ctl-{r}_stats.json")] + (["--ablate", ",".join(ablate)] if ablate else [])
+            system.add(f"ctl-{r}", "services.controller_service", args)
     if supervisor:
         system.add("supervisor", "services.supervisor_service", ["--rules", rules, "--summary", str(out / "supervisor.json")])
     if monitor or record or foxglove_port is not None:

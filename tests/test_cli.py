@@ -160,6 +160,7 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     (["router", "--listen", "7447"], "--listen '7447': not a Zenoh endpoint"),
     (["sim-service", "--seed", "-1"], "--seed -1: a seed is a non-negative integer"),
     (["up", "--seed", "-2"], "--seed -2: a seed is a non-negative integer"),
+    (["up", "--ablate", "balancer,luck"], "--ablate 'luck'"),
 ])
 def test_services_bad_input_one_line_exit_2(argv, needle):
     assert_one_line_error(argv, needle)

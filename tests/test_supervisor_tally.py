@@ -5,9 +5,11 @@ from services.supervisor_service import AttemptTally
 
 
 def tally(*kinds: str) -> AttemptTally:
+    """Events as the supervisor passes them; "penalty:N" is a removal with N attempts failed."""
     t = AttemptTally()
     for k in kinds:
-        t.event(k)
+        kind, _, failed = k.partition(":")
+        t.event(kind, int(failed) if failed else None)
     return t
 
 
@@ -18,9 +20,14 @@ def test_a_retry_that_stood_still_counts_its_failed_first_attempt():
     assert s["per_attempt_rate"] == round(2 / 3, 4) and s["first_attempt_successes"] == 1
 
 
-def test_a_removal_after_two_failed_attempts_counts_both_as_failed():
-    s = tally("fall", "attempt", "attempt", "penalty").summary(open_fall=False)
+def test_a_removal_after_two_failed_attempts_counts_both_as_failed_and_not_the_one_it_cut_short():
+    s = tally("fall", "attempt", "attempt", "penalty:2").summary(open_fall=False)
     assert (s["attempts_finished"], s["attempts_stood"], s["per_attempt_rate"]) == (2, 0, 0.0)
+    # the referee counts attempt 2 failed when attempt 3 begins, and removes the robot in that step
+    s = tally("fall", "attempt", "attempt", "attempt", "penalty:2").summary(open_fall=False)
+    assert (s["attempts"], s["attempts_finished"], s["attempts_stood"]) == (3, 2, 0)
+    s = tally("fall", "penalty:0").summary(open_fall=False)
+    assert (s["attempts"], s["per_attempt_rate"]) == (0, None), "removed for not starting: no attempt"
 
 
 def test_the_attempt_a_run_ended_in_counts_neither_way_the_ones_before_it_failed():
