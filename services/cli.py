@@ -542,11 +542,11 @@ def cmd_up(args) -> int:
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
-    print(json.dumps({k: summary[k] for k in ("robots", "loop", "restarts", "recording", "cpu")}, indent=1))
-    hint = up.overload_hint(summary)
-    if hint:
-        print(f"up: {hint}")
-    _write_json(args.json, summary)
+    for line in up.report(summary):
+        print(f"up: {line}")
+    path = args.json or str(Path(args.out) / "summary.json")
+    _write_json(path, summary)
+    print(f"up: summary {path}" + (f", recording {summary['recording']} (open it in Foxglove)" if summary.get("recording") else ""))
     return 0
 
 

@@ -40,26 +40,10 @@ def main(args=None) -> int:
     system = up.build(2, OUT, falls="random", rules="spl2024", monitor=True, record=True, sim_processes=DEMO_SIM_PROCESSES)
     summary = up.run(system, seconds)
     (OUT / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
-    ok = True
-    print("\ndemo: per robot (judged by the supervisor from the simulator's ground truth)")
-    for name, r in summary["robots"].items():
-        print(f"  {name}: falls {r['falls']}, get-ups {r['getups']}, stood {r['successes']}; {_attempts(r)}; "
-              f"times to start {r['times_to_start_s']} s, to stand {r['times_to_stand_s']} s, "
-              f"penalties {len(r['penalties'])}{_open_fall(r.get('state'))}")
-        ok &= r["successes"] >= 1
-    loop = summary["loop"]
-    lat = loop.get("latency_ms") or {}
-    print(f"demo: loop latency p50 {lat.get('p50')} ms, p99 {lat.get('p99')} ms, max {lat.get('max')} ms; "
-          f"late frames {loop.get('late_frames')}, missed requests {loop.get('missed_requests')} of {loop.get('frames')} "
-          f"(frames lost either way: {loop.get('lost_frames')})")
-    cpu = up.format_cpu(summary.get("cpu"))
-    if cpu:
-        print(f"demo: CPU, share of a core: {cpu}")
-    hint = up.overload_hint(summary)
-    if hint:
-        print(f"demo: {hint}")
-    if summary["restarts"]:
-        print(f"demo: restarted services: {summary['restarts']}")
+    print()
+    for line in up.report(summary):
+        print(f"demo: {line}")
+    ok = all(r["successes"] >= 1 for r in summary["robots"].values())
     if summary.get("recording"):
         try:
             png, robot, ep = recording.plot(summary["recording"], OUT / "fig61.png")
@@ -71,20 +55,6 @@ def main(args=None) -> int:
         print("demo: the supervisor reported no robots")
         return 1
     return 0 if ok else 1
-
-
-def _attempts(r: dict) -> str:
-    """Per attempt as well as per get-up: a retry that hides a failed attempt is still a failure."""
-    if r.get("attempts_finished") is None:
-        return "attempts not reported"
-    return (f"attempts {r['attempts_stood']}/{r['attempts_finished']} stood"
-            f" ({r['first_attempt_successes']} on the first)")
-
-
-def _open_fall(state: str | None) -> str:
-    """A fall the run's end cut short is neither a success nor a failure: say so beside the counts."""
-    return {"getting_up": " (the last fall: still getting up at the end)",
-            "fallen": " (the last fall: still down at the end)"}.get(state or "", "")
 
 
 def in_process() -> int:

@@ -309,6 +309,48 @@ def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> d
     }
 
 
+def report(summary: dict) -> list[str]:
+    """The run in a few lines (the summary JSON holds the rest): per robot its falls, get-ups and
+    attempts as the supervisor judged them from ground truth; the loop's latency and lost frames;
+    each service's CPU; why frames were lost, if many were; restarted services."""
+    lines = ["per robot (judged by the supervisor from the simulator's ground truth):"]
+    for name, r in summary["robots"].items():
+        lines.append(f"  {name}: falls {r['falls']}, get-ups {r['getups']}, stood {r['successes']}; {_attempts(r)}; "
+                     f"times to start {r['times_to_start_s']} s, to stand {r['times_to_stand_s']} s, "
+                     f"penalties {len(r['penalties'])}{_open_fall(r.get('state'))}")
+    if not summary["robots"]:
+        lines.append("  none: the supervisor reported no robots")
+    loop = summary["loop"]
+    lat = loop.get("latency_ms") or {}
+    lines.append(f"loop latency p50 {lat.get('p50')} ms, p99 {lat.get('p99')} ms, max {lat.get('max')} ms; "
+                 f"late frames {loop.get('late_frames')}, missed requests {loop.get('missed_requests')} of "
+                 f"{loop.get('frames')} (frames lost either way: {loop.get('lost_frames')})")
+    cpu = format_cpu(summary.get("cpu"))
+    if cpu:
+        lines.append(f"CPU, share of a core: {cpu}")
+    hint = overload_hint(summary)
+    if hint:
+        lines.append(hint)
+    if summary.get("restarts"):
+        lines.append(f"restarted services: {summary['restarts']}")
+    if summary.get("refused"):
+        lines.append(f"refused their arguments (not restarted): {', '.join(summary['refused'])}")
+    return lines
+
+
+def _attempts(r: dict) -> str:
+    """Per attempt as well as per get-up: a retry that hides a failed attempt is still a failure."""
+    if r.get("attempts_finished") is None:
+        return "attempts not reported"
+    return f"attempts {r['attempts_stood']}/{r['attempts_finished']} stood ({r['first_attempt_successes']} on the first)"
+
+
+def _open_fall(state: str | None) -> str:
+    """A fall the run's end cut short is neither a success nor a failure: say so beside the counts."""
+    return {"getting_up": " (the last fall: still getting up at the end)",
+            "fallen": " (the last fall: still down at the end)"}.get(state or "", "")
+
+
 LOST_HINT_SHARE = 0.01  # a real-time run that lost this share of frames or more says why and what to do
 
 

@@ -203,8 +203,20 @@ def test_first_motion_forces_the_first_decision(tmp_path):
         d["results"][0]["attempt_outcomes"][0]["motion"] == "front"
 
 
-def test_the_demo_prints_a_fall_the_end_cut_short_as_open():
-    from services.demo import _open_fall
+def test_up_and_the_demo_report_per_robot_per_attempt_and_a_fall_the_end_cut_short_as_open():
+    from services.up import _open_fall, report
 
     assert "still getting up" in _open_fall("getting_up") and "still down" in _open_fall("fallen")
     assert _open_fall("playing") == _open_fall("penalized") == _open_fall(None) == ""
+    robot = {"falls": 3, "getups": 3, "successes": 2, "state": "getting_up", "times_to_start_s": [0.1, 0.1, 0.1],
+             "times_to_stand_s": [3.2, 7.9], "penalties": [], "attempts": 4, "attempts_finished": 3,
+             "attempts_stood": 2, "first_attempt_successes": 1}
+    summary = {"robots": {"r1": robot}, "restarts": {"ctl-r1": 1}, "refused": [], "cpu": None,
+               "loop": {"latency_ms": {"p50": 1.0, "p99": 2.0, "max": 5.0}, "late_frames": 0, "missed_requests": 2,
+                        "frames": 4000, "lost_frames": 2, "lost_share": 0.0005, "mode": "realtime"}}
+    lines = report(summary)
+    assert "r1: falls 3, get-ups 3, stood 2; attempts 2/3 stood (1 on the first)" in lines[1]
+    assert lines[1].endswith("(the last fall: still getting up at the end)")
+    assert "missed requests 2 of 4000" in lines[2] and lines[-1] == "restarted services: {'ctl-r1': 1}"
+    assert not any("were lost" in ln for ln in lines), "0.05 % lost: no hint"
+    assert "the supervisor reported no robots" in report(dict(summary, robots={}))[1]
