@@ -114,18 +114,18 @@ def test_plot_from_a_recording_and_its_errors(tmp_path):
                                                         data=json.dumps(SCHEMAS[k]).encode()))
              for topic, k in (("sensors", "sensor_frame"), ("truth", "ground_truth"), ("getup/status", "getup_status"),
                               ("joint_request", "joint_request"))}
-    from services.monitor_service import _clean
+    from services.monitor_service import _json
 
     robot = SimRobot()
     frame = robot.reset(TrialSpec(scenario="back", seed=1))
     engine = load_engine()
     for _ in range(500):
-        chans["sensor_frame"].log(_clean(frame.to_dict()))
+        chans["sensor_frame"].log(_json(frame.to_dict()))
         gt = robot.truth()
-        chans["ground_truth"].log(_clean(gt.to_dict()))
+        chans["ground_truth"].log(_json(gt.to_dict()))
         req, st = engine.step(frame)
-        chans["joint_request"].log(_clean(req.to_dict()))
-        chans["getup_status"].log(_clean(st.to_dict()))
+        chans["joint_request"].log(_json(req.to_dict()))
+        chans["getup_status"].log(_json(st.to_dict()))
         frame = robot.step(req)
     robot.close()
     writer.close()
