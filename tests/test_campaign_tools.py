@@ -231,3 +231,20 @@ def test_trace_trial_prints_measured_over_requested_and_refuses_an_unknown_joint
     assert "RKneePitch=80/-6" in out and out.endswith("| self LBicep-LTibia:26N")
     assert tt.main(["--joints", "RKneePitch,NoSuchJoint"]) == 2
     assert "NoSuchJoint" in capsys.readouterr().err
+
+
+def test_service_cpu_measures_a_service_under_the_replayed_stream(tmp_path):
+    """tools/service_cpu.py: the supervisor under one robot's replayed stream uses some CPU and
+    switches context (the figures themselves are the machine's; docs/services.md)."""
+    import json
+    import sys
+
+    sys.path.insert(0, "tools")
+    import service_cpu
+
+    out = tmp_path / "cpu.json"
+    assert service_cpu.main(["--service", "supervisor", "--robots", "1", "--seconds", "2", "--warmup", "3",
+                             "--json", str(out)]) == 0
+    d = json.loads(out.read_text())
+    assert d["service"] == "supervisor" and 0 < d["cpu_share"] < 2 and d["context_switches_per_s"] > 50
+    assert service_cpu.main(["--service", "supervisor", "--robots", "0"]) == 2
