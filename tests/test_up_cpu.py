@@ -81,3 +81,12 @@ def test_a_run_that_lost_frames_says_why_and_what_to_run_instead():
     assert up.overload_hint({"loop": {"mode": "lockstep", "lost_share": 0.5}}) is None, "lockstep loses no frame to time"
     assert up.overload_hint({"loop": {"mode": "realtime", "lost_share": None}}) is None, "no simulator stats"
     assert "cores busy" not in up.overload_hint({"loop": {"mode": "realtime", "lost_share": 0.05}, "cpu": None})
+
+
+def test_up_passes_the_ablation_to_every_controller_and_to_nothing_else(tmp_path):
+    system = up.build(2, tmp_path, port=up.free_port(), ablate=("balancer", "conditions"))
+    for s in system.services:
+        argv = " ".join(s.argv)
+        assert ("--ablate balancer,conditions" in argv) == s.name.startswith("ctl-"), s.name
+    plain = up.build(1, tmp_path, port=up.free_port())
+    assert not any("--ablate" in s.argv for s in plain.services)
