@@ -11,7 +11,7 @@ import time
 
 import pytest
 
-from getup_core.messages import Status
+from getup_core.messages import JointRequest, Status
 from services.bus import session as zs
 from services.bus import wire
 from services.bus.keys import Keys
@@ -192,7 +192,6 @@ def test_the_recording_holds_each_robots_3d_scene_and_the_plot_reader_skips_it(b
     sensors, truth = pub_session.declare_publisher(K.sensors("r1")), pub_session.declare_publisher(K.truth("r1"))
     robot = SimRobot()
     frame = robot.reset(TrialSpec(scenario="back", seed=1))
-    from getup_core.messages import JointRequest
     hold = JointRequest(robot.start.pose, robot.scenario.hold)
     sent = []
     try:
