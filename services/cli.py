@@ -546,7 +546,7 @@ def cmd_up(args) -> int:
         print(f"up: {line}")
     path = args.json or str(Path(args.out) / "summary.json")
     _write_json(path, summary)
-    print(f"up: summary {path}" + (f", recording {summary['recording']} (open it in Foxglove; a 3D panel on /nao/<robot>/scene shows the robots)" if summary.get("recording") else ""))
+    print(f"up: summary {path}" + (f", recording {summary['recording']} ({up.RECORDING_HINT})" if summary.get("recording") else ""))
     return 0
 
 

@@ -47,7 +47,7 @@ def main(args=None) -> int:
     if summary.get("recording"):
         try:
             png, robot, ep = recording.plot(summary["recording"], OUT / "fig61.png")
-            print(f"demo: recording {summary['recording']} (open it in Foxglove; a 3D panel on /nao/<robot>/scene shows the robots); figure 6.1 of {robot}: {png}")
+            print(f"demo: recording {summary['recording']} ({up.RECORDING_HINT}); figure 6.1 of {robot}: {png}")
         except ValueError as e:
             print(f"demo: no figure: {e}")
     print(f"demo: summary {OUT / 'summary.json'}, logs in {OUT}/")

@@ -304,16 +304,12 @@ class SimulatorService:
         """Pipelined: the next frame's physics, with the request received by this tick (`r.apply`),
         prepared to be sent at the next tick; its duration feeds the wait before the next one."""
         a = time.monotonic()
-        req = r.apply if r.apply is not None else JointRequest(r.robot.start.pose, r.robot.scenario.hold)
-        self._prepare(r, r.robot.step(req))
+        self._prepare(r, r.robot.step(_or_hold(r, r.apply)))
         self._schedule_falls(r)
         r.physics_s = max(time.monotonic() - a, 0.98 * r.physics_s)
 
     def _step(self, r: _Robot) -> None:
-        req = r.request
-        if req is None:  # nothing received yet: the simulator's own hold of the start pose
-            req = JointRequest(r.robot.start.pose, r.robot.scenario.hold)
-        frame = r.robot.step(req)
+        frame = r.robot.step(_or_hold(r, r.request))
         self._publish(r, frame)
         self._schedule_falls(r)
 
@@ -374,7 +370,9 @@ class SimulatorService:
                     for r in self.robots.values():
                         self._step(r)
                     continue
-                (self._pipelined_tick if self.pipeline else self._stepwise_tick)(next_tick, t0)
+                slot_end = (self._pipelined_tick if self.pipeline else self._stepwise_tick)(next_tick, t0)
+                if time.monotonic() > slot_end:
+                    self.tick_late += 1
                 self.ticks += 1
                 next_tick += FRAME_SECONDS
                 if time.monotonic() > next_tick + 0.5:  # far behind (a stall): re-anchor, don't burst
@@ -389,33 +387,33 @@ class SimulatorService:
                 r.robot.close()
         return self.stats()
 
-    def _stepwise_tick(self, tick: float, t0: float) -> None:
-        """`--no-pipeline`: sleep to the tick, then step every robot with the newest request it
-        holds and send its frame (the controller answers in the frame minus the physics)."""
-        slot_end = _sleep_to(tick)
+    def _at_tick(self, slot_end: float, t0: float, act) -> None:
+        """`act(robot)` for every robot at the tick, counting a robot whose answer to the last frame
+        had not come (missed) and one whose frame went out after its slot (late)."""
         for r in self.robots.values():
             if r.frames > 1 and not r.answered.is_set():
                 _count_loss(r, "missed", t0)
-            self._step(r)
+            act(r)
             if time.monotonic() > slot_end:
                 _count_loss(r, "late", t0)
-        if time.monotonic() > slot_end:
-            self.tick_late += 1
 
-    def _pipelined_tick(self, tick: float, t0: float) -> None:
+    def _stepwise_tick(self, tick: float, t0: float) -> float:
+        """`--no-pipeline`: sleep to the tick, then step every robot with the newest request it
+        holds and send its frame (the controller answers in the frame minus the physics). Returns
+        the slot's end."""
+        slot_end = _sleep_to(tick)
+        self._at_tick(slot_end, t0, self._step)
+        return slot_end
+
+    def _pipelined_tick(self, tick: float, t0: float) -> float:
         """Send every robot's prepared frame at the tick, let the answers come in while the GIL
         is free, then step each robot's physics for the next tick with the request that was in
         by this one. Request k is queued at step k+1 as without the pipeline, and the actuators'
         pipeline is one frame shorter (`shorten_pipeline`), so the robot is the same robot with the
-        same delay; the controller gets the whole frame to answer, not the frame minus the physics."""
+        same delay; the controller gets the whole frame to answer, not the frame minus the physics.
+        Returns the slot's end."""
         slot_end = _sleep_to(tick)
-        for r in self.robots.values():
-            if r.frames > 1 and not r.answered.is_set():
-                _count_loss(r, "missed", t0)
-            r.apply = r.request
-            self._send(r)
-            if time.monotonic() > slot_end:
-                _count_loss(r, "late", t0)
+        self._at_tick(slot_end, t0, self._send_pipelined)
         physics = sum(r.physics_s for r in self.robots.values()) + PIPELINE_MARGIN_S
         for r in self.robots.values():
             left = slot_end - physics - time.monotonic()
@@ -425,8 +423,11 @@ class SimulatorService:
         for r in self.robots.values():
             if r.pending is None:  # not reset by a command just now
                 self._compute(r)
-        if time.monotonic() > slot_end:
-            self.tick_late += 1
+        return slot_end
+
+    def _send_pipelined(self, r: _Robot) -> None:
+        r.apply = r.request  # what the next physics step queues: the request in by this tick
+        self._send(r)
 
     def stats(self) -> dict:
         out = {"mode": self.mode, "pipeline": self.pipeline, "robots": {}, "drops": self.drops.to_dict(), "ticks": self.ticks,
@@ -454,6 +455,11 @@ class SimulatorService:
         out["lost_share"] = round(lost / frames, 6) if frames else None
         out["latency_ms"] = _pct(all_lat)
         return out
+
+
+def _or_hold(r: _Robot, req: JointRequest | None) -> JointRequest:
+    """The request, or before any has come the simulator's own hold of the start pose."""
+    return req if req is not None else JointRequest(r.robot.start.pose, r.robot.scenario.hold)
 
 
 def _sleep_to(tick: float) -> float:
@@ -571,7 +577,7 @@ def main(argv=None) -> int:
         return 2
     svc = SimulatorService(session, specs, Keys(args.prefix), args.mode, fs, args.seed, args.lockstep_timeout,
                            truth_detail=args.truth_detail, shard=shard,
-                           pipeline=False if args.no_pipeline or args.mode != "realtime" else None)
+                           pipeline=not args.no_pipeline and args.mode == "realtime")
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: svc.stop.set())
     try:

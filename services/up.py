@@ -309,6 +309,9 @@ def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> d
     }
 
 
+RECORDING_HINT = "open it in Foxglove; a 3D panel on /nao/<robot>/scene shows the robots"
+
+
 def report(summary: dict) -> list[str]:
     """The run in a few lines (the summary JSON holds the rest): per robot its falls, get-ups and
     attempts as the supervisor judged them from ground truth; the loop's latency and lost frames;

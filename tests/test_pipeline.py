@@ -1,4 +1,4 @@
-"""The pipelined simulator service (`--pipeline`) runs the same robot: frame k+1's physics is
+"""The pipelined simulator service (the real-time default; `--no-pipeline` turns it off) runs the same robot: frame k+1's physics is
 stepped before request k is in, with the actuators' request pipeline one entry shorter, and
 every frame is the one the step-by-step loop gives (here in-process, with on-time answers)."""
 from __future__ import annotations

@@ -1,5 +1,5 @@
-"""What one service costs the machine under the loop's traffic: CPU (user and kernel) and context
-switches, from /proc, while a replayed stream of real messages plays at 100 Hz per robot.
+"""What one service costs the machine under the loop's traffic: CPU and context switches, from
+/proc, while a replayed stream of real messages plays at 100 Hz per robot.
 
     .venv/bin/python tools/service_cpu.py --service monitor --robots 2 [--seconds 15] [--json F]
     .venv/bin/python tools/service_cpu.py --service supervisor --robots 2
@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import subprocess
 import sys
 import threading
@@ -52,19 +51,16 @@ def payloads(frames: int = 400) -> list[tuple[bytes, bytes, bytes, bytes]]:
     return out
 
 
-def proc_counters(pid: int) -> tuple[float, float, int]:
-    """User and system CPU seconds and context switches (all threads) of a process."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    tick = os.sysconf("SC_CLK_TCK")
-    switches = 0
+def context_switches(pid: int) -> int:
+    """Voluntary and involuntary context switches of all of a process's threads so far."""
+    total = 0
     for task in Path(f"/proc/{pid}/task").iterdir():
         try:
-            for line in (task / "status").read_text().splitlines():
-                if "ctxt_switches:" in line:
-                    switches += int(line.split()[-1])
-        except OSError:
+            total += sum(int(line.split()[-1]) for line in (task / "status").read_text().splitlines()
+                         if "ctxt_switches:" in line)
+        except OSError:  # a thread that ended meanwhile
             pass
-    return int(fields[11]) / tick, int(fields[12]) / tick, switches
+    return total
 
 
 def play(session, data, robots: int, stop: threading.Event) -> None:
@@ -98,7 +94,7 @@ def main(argv=None) -> int:
         print(f"service_cpu: --robots {args.robots}: choose 1..64", file=sys.stderr)
         return 2
     from services.bus import session as zs
-    from services.up import free_port
+    from services.up import cpu_seconds, free_port
 
     data = payloads()
     ep = f"tcp/127.0.0.1:{free_port()}"
@@ -115,10 +111,9 @@ def main(argv=None) -> int:
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         time.sleep(args.warmup)
-        u0, s0, c0 = proc_counters(proc.pid)
-        w0 = time.monotonic()
+        c0, n0, w0 = cpu_seconds(proc.pid), context_switches(proc.pid), time.monotonic()
         time.sleep(args.seconds)
-        u1, s1, c1 = proc_counters(proc.pid)
+        c1, n1 = cpu_seconds(proc.pid), context_switches(proc.pid)
         window = time.monotonic() - w0
     finally:
         proc.terminate()
@@ -131,12 +126,9 @@ def main(argv=None) -> int:
         sink.undeclare()
         router.close()
     out = {"service": args.service, "robots": args.robots, "extra": args.extra, "window_s": round(window, 1),
-           "user_share": round((u1 - u0) / window, 3), "system_share": round((s1 - s0) / window, 3),
-           "cpu_share": round((u1 - u0 + s1 - s0) / window, 3),
-           "context_switches_per_s": round((c1 - c0) / window)}
+           "cpu_share": round((c1 - c0) / window, 3), "context_switches_per_s": round((n1 - n0) / window)}
     print(f"{args.service} ({args.robots} robots' stream{', ' + ' '.join(args.extra) if args.extra else ''}): "
-          f"{out['cpu_share']} of a core (user {out['user_share']}, system {out['system_share']}), "
-          f"{out['context_switches_per_s']} context switches a second")
+          f"{out['cpu_share']} of a core, {out['context_switches_per_s']} context switches a second")
     if args.json:
         Path(args.json).write_text(json.dumps(out, indent=1) + "\n")
     return 0
