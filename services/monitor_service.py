@@ -57,7 +57,7 @@ class _Row:
     referee: str = "-"
     frame_sent: dict = field(default_factory=dict)  # frame -> send ns
     latency_ms: deque = field(default_factory=lambda: deque(maxlen=200))
-    q: object = None  # the last sensor frame's joint angles, for the 3D scene
+    scene: object = None  # FramePairs: a frame's joint angles with the same frame's torso pose
 
 
 SCENE_EVERY = 4  # frames: the 3D scene at 25 Hz, smooth to the eye at a quarter of the cost
@@ -156,25 +156,34 @@ class MonitorService:
         if self.writer is not None or self.server is not None:
             now = time.time_ns()
             self._channel(key, kind).log(_json(d), log_time=now)
-            if topic == "truth" and robot is not None and msg.frame % SCENE_EVERY == 0:
-                self._log_scene(key, robot, msg, now)
+            if topic in ("truth", "sensors") and robot is not None:
+                with self.lock:
+                    pair = self._scene_pair(robot, topic, msg)
+                if pair is not None:
+                    self._log_scene(key, robot, *pair, now)
 
-    def _log_scene(self, truth_key: str, robot: str, gt, now: int) -> None:
-        """The robot's 3D scene from its last joint angles and this truth's torso pose."""
-        row = self.rows.get(robot)
-        if row is None or row.q is None:
-            return
+    def _scene_pair(self, robot: str, topic: str, msg):
+        """(q, truth) of one frame once both halves arrived, every SCENE_EVERY-th frame."""
+        from .scene import FramePairs
+
+        row = self.rows.setdefault(robot, _Row())
+        if row.scene is None:
+            row.scene = FramePairs(every=SCENE_EVERY)
+        return row.scene.add_q(msg.frame, msg.q) if topic == "sensors" else row.scene.add_truth(msg.frame, msg)
+
+    def _log_scene(self, robot_key: str, robot: str, q, gt, now: int) -> None:
+        """The robot's 3D scene: a frame's measured joint angles on the same frame's torso pose."""
         from foxglove.channels import SceneUpdateChannel
 
         from .scene import RobotScene, scene_update
 
         if self._scene is None:
             self._scene = RobotScene()
-        key = truth_key.rsplit("/", 1)[0] + "/scene"
+        key = robot_key.rsplit("/", 1)[0] + "/scene"
         ch = self.channels.get(key)
         if ch is None:
             ch = self.channels[key] = SceneUpdateChannel("/" + key)
-        prims = self._scene.primitives(row.q, gt.torso_position, gt.torso_quaternion)
+        prims = self._scene.primitives(q, gt.torso_position, gt.torso_quaternion)
         ch.log(scene_update(robot, prims, now), log_time=now)
 
     def _update(self, robot, topic, msg, att) -> None:
@@ -187,8 +196,6 @@ class MonitorService:
         if robot is None:
             return
         row = self.rows.setdefault(robot, _Row())
-        if topic == "sensors":
-            row.q = msg.q
         if topic == "sensors" and att is not None:
             row.frame_sent[msg.frame] = att[1]
             row.frame_sent.pop(msg.frame - 100, None)

@@ -123,6 +123,46 @@ class RobotScene:
                 for i, (link, _, s, _) in enumerate(self.parts)]
 
 
+class FramePairs:
+    """Joint angles and torso pose of the same frame, whichever of the two topics arrives first.
+
+    The sensor frame (measured angles) and the ground truth (torso pose) come on two keys, and
+    Zenoh keeps no order between keys: pairing "the last angles" with "this pose" would put a
+    frame's torso under another frame's legs. Only every `every`-th frame is kept, and a frame
+    whose other half never came is forgotten after `keep` frames, so a lost message costs one
+    scene and no memory. Frame numbers that go back by more than `keep` are a new life (the
+    simulator reset the robot): what was held is dropped, never paired across lives."""
+
+    def __init__(self, every: int = 4, keep: int = 16) -> None:
+        self.every, self.keep = every, keep
+        self._q: dict[int, object] = {}
+        self._gt: dict[int, object] = {}
+
+    def add_q(self, frame: int, q):
+        """The (q, truth) pair of `frame` when its truth is already here, else None."""
+        return self._add(frame, q, self._q, self._gt, q_first=True)
+
+    def add_truth(self, frame: int, gt):
+        """The (q, truth) pair of `frame` when its angles are already here, else None."""
+        return self._add(frame, gt, self._gt, self._q, q_first=False)
+
+    def _add(self, frame: int, item, mine: dict, other: dict, q_first: bool):
+        if frame < 0 or frame % self.every:
+            return None
+        if frame in other:
+            o = other.pop(frame)
+            return (item, o) if q_first else (o, item)
+        newest = max(max(mine, default=-1), max(other, default=-1))
+        if frame < newest - self.keep:  # frame numbers went back: the robot was reset, a new life
+            mine.clear()
+            other.clear()
+        mine[frame] = item
+        for d in (mine, other):
+            for f in [f for f in d if f < frame - self.keep]:
+                del d[f]
+        return None
+
+
 def drawables(prims: list[Primitive]) -> dict[str, list[tuple]]:
     """What Foxglove draws, by its primitive kinds: (link, position, quaternion, size (3,)) per
     cube, sphere and cylinder. Sizes are Foxglove's: full lengths, a sphere's diameter; a capsule

@@ -175,8 +175,8 @@ def test_outputs_that_cannot_open_are_one_line_errors_before_anything_is_subscri
 
 
 def test_the_recording_holds_each_robots_3d_scene_and_the_plot_reader_skips_it(bus, tmp_path):
-    """Sensor frames and truth of a real (in-process) robot over the bus: the monitor records a
-    foxglove.SceneUpdate every 4th truth frame, placed from the frame's joint angles, and
+    """Sensor frames and truth of a real (in-process) robot over the bus, in either order: the
+    monitor records a foxglove.SceneUpdate every 4th frame, placed from that frame's joint angles, and
     `recording.read` still reads the robot's JSON topics beside it."""
     from mcap.reader import make_reader
 
@@ -198,9 +198,10 @@ def test_the_recording_holds_each_robots_3d_scene_and_the_plot_reader_skips_it(b
         time.sleep(0.5)
         for k in range(40):
             gt = robot.truth()
-            sensors.put(wire.encode("sensor_frame", frame), attachment=wire.attachment(k))
-            time.sleep(0.005)
-            truth.put(wire.encode("ground_truth", gt), attachment=wire.attachment(k))
+            first, second = ((sensors, "sensor_frame", frame), (truth, "ground_truth", gt))[::1 if k % 8 < 4 else -1]
+            first[0].put(wire.encode(first[1], first[2]), attachment=wire.attachment(k))
+            time.sleep(0.005)  # the two keys in either order: a scene pairs the same frame's halves
+            second[0].put(wire.encode(second[1], second[2]), attachment=wire.attachment(k))
             sent.append((frame, gt))
             time.sleep(0.01)
             frame = robot.step(hold)

@@ -69,3 +69,36 @@ def test_the_scene_holds_every_primitive_and_draws_a_capsule_as_three():
     assert msg.get_schema().name == "foxglove.SceneUpdate" and len(msg.encode()) > 500
     with pytest.raises(ValueError, match="link x: unknown primitive 'cone'"):
         drawables([Primitive("x", "cone", (1.0,), np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))])
+
+
+def test_frame_pairs_put_each_frames_angles_on_the_same_frames_pose_in_any_arrival_order():
+    """The two halves of a scene come on two keys in no fixed order, some never: every pair is of
+    one frame, only every 4th frame pairs, a lone half is forgotten, and a reset starts afresh."""
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    from services.scene import FramePairs
+
+    @settings(max_examples=200, deadline=None)
+    @given(st.lists(st.tuples(st.integers(0, 60), st.booleans(), st.booleans()), max_size=80))
+    def check(events):
+        pairs = FramePairs(every=4, keep=16)
+        got = []
+        for frame, q_half, _ in events:
+            p = pairs.add_q(frame, ("q", frame)) if q_half else pairs.add_truth(frame, ("gt", frame))
+            if p is not None:
+                got.append(p)
+        for q, gt in got:
+            assert q[0] == "q" and gt[0] == "gt" and q[1] == gt[1] and q[1] % 4 == 0
+        assert len(pairs._q) + len(pairs._gt) <= 2 * (16 // 4 + 1)
+    check()
+
+    pairs = FramePairs(every=4, keep=16)
+    assert pairs.add_truth(8, "gt8") is None and pairs.add_q(8, "q8") == ("q8", "gt8"), "truth first"
+    assert pairs.add_q(12, "q12") is None and pairs.add_truth(12, "gt12") == ("q12", "gt12"), "angles first"
+    assert pairs.add_q(13, "q13") is None and pairs.add_truth(13, "gt13") is None, "not a 4th frame"
+    assert pairs.add_q(16, "q16") is None and pairs.add_q(40, "q40") is None
+    assert pairs.add_truth(16, "gt16") is None, "frame 16's angles were forgotten 24 frames later"
+    pairs.add_q(400, "old life")
+    assert pairs.add_q(0, "q0") is None and pairs._q == {0: "q0"}, "a reset forgets the old life"
+    assert pairs.add_truth(0, "gt0") == ("q0", "gt0")
