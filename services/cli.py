@@ -707,7 +707,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=None, help="router port on 127.0.0.1 (default 7447 if free, else any free one)")
     p.add_argument("--prefix", default="", help="key prefix")
     p.add_argument("--out", default="out/up", help="logs, counters and the recording go here")
-    p.add_argument("--no-monitor", action="store_true", help="no terminal table")
+    p.add_argument("--no-monitor", action="store_true",
+                   help="no terminal table (the monitor still records and serves Foxglove unless --no-record and no --foxglove-port)")
     p.add_argument("--no-record", action="store_true", help="no MCAP recording")
     p.add_argument("--ablate", action="append", default=[],
                    help="the controllers without these methods: balancer,compensation,conditions (any subset)")
