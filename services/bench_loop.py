@@ -40,7 +40,8 @@ def _explained(late: list, gaps: list, before: float = 0.02, after: float = 0.1)
     return sum(1 for x in late if any(a - before <= x[3] <= b + after for a, b in gaps))
 
 
-def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1, pipeline: bool = True) -> dict:
+def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1, pipeline: bool = True,
+        rt_priority: int | None = None) -> dict:
     import json
     import subprocess
     import sys
@@ -50,7 +51,8 @@ def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1, pipe
     ref = reference_loop_ms()
     with tempfile.TemporaryDirectory(prefix="nao-bench-loop-") as d:
         system = up.build(robots, Path(d), falls="random", monitor=False, record=False, supervisor=False,
-                          truth_detail=False, seed=seed, sim_processes=sim_processes, pipeline=pipeline)
+                          truth_detail=False, seed=seed, sim_processes=sim_processes, pipeline=pipeline,
+                          rt_priority=rt_priority)
         canary = subprocess.Popen([sys.executable, "-c", CANARY, str(seconds + 5.0)], stdout=subprocess.PIPE, text=True)
         t0 = time.monotonic()
         summary = up.run(system, seconds + 3.0, quiet=True)  # about 3 s of start-up before frames flow
@@ -61,7 +63,8 @@ def run(robots: int, seconds: float, seed: int = 0, sim_processes: int = 1, pipe
     late = [x for v in (loop.get("per_robot") or {}).values() for x in (v.get("first_late") or [])]
     for v in (loop.get("per_robot") or {}).values():
         v["first_late"] = [x[:3] for x in (v.get("first_late") or [])[:20]]
-    return {"benchmark": "loop", "robots": robots, "sim_processes": sim_processes, "pipeline": pipeline, "seconds": seconds, "wall_s": round(wall, 1),
+    return {"benchmark": "loop", "robots": robots, "sim_processes": sim_processes, "pipeline": pipeline,
+            "rt_priority": rt_priority, "seconds": seconds, "wall_s": round(wall, 1),
             "host": host(), "frames": frames, "latency_ms": loop.get("latency_ms"),
             "late_frames": loop.get("late_frames"), "missed_requests": loop.get("missed_requests"),
             "late_share": loop.get("late_share"), "lost_frames": loop.get("lost_frames"),
@@ -82,7 +85,8 @@ def headline(out: dict) -> str:
     lat = out.get("latency_ms") or {}
     lost = out.get("lost_share")
     line = (f"bench loop: {out['robots']} robot(s) in {out['sim_processes']} simulator process(es)"
-            + ("" if out.get("pipeline", True) else " (no pipeline)") + ", "
+            + ("" if out.get("pipeline", True) else " (no pipeline)")
+            + (f" (--rt-priority {out['rt_priority']})" if out.get("rt_priority") is not None else "") + ", "
             f"{out['frames']} frames in a {out['seconds']:g} s run; latency p50 {lat.get('p50')} / p99 {lat.get('p99')} ms; "
             f"late {out['late_frames']}, missed {out['missed_requests']}, lost {out['lost_frames']}"
             + (f" ({100 * lost:.2f} %)" if lost is not None else ""))
@@ -94,7 +98,7 @@ TARGET_LATE_SHARE = 0.001  # issue 11: "< 0.1 % late frames" (late or missed, of
 
 
 def capacity(max_robots: int, seconds: float, sim_processes: int = 1, seed: int = 0, progress=None,
-             pipeline: bool = True) -> dict:
+             pipeline: bool = True, rt_priority: int | None = None) -> dict:
     """How many robots this machine runs in real time: `run` with 1, 2, ... robots (each with
     min(sim_processes, robots) simulator processes) until a run misses the target, so the answer
     to "how many can" is measured, not estimated. One run per count: the VM's hour moves it, so
@@ -102,7 +106,7 @@ def capacity(max_robots: int, seconds: float, sim_processes: int = 1, seed: int 
     runs = []
     best = 0
     for n in range(1, max_robots + 1):
-        out = run(n, seconds, seed=seed, sim_processes=min(sim_processes, n), pipeline=pipeline)
+        out = run(n, seconds, seed=seed, sim_processes=min(sim_processes, n), pipeline=pipeline, rt_priority=rt_priority)
         met = out["late_share"] is not None and out["late_share"] < TARGET_LATE_SHARE
         runs.append({"robots": n, "sim_processes": out["sim_processes"], "met": met, "late_share": out["late_share"],
                      "lost_share": out["lost_share"], "latency_ms": out["latency_ms"],
@@ -114,6 +118,7 @@ def capacity(max_robots: int, seconds: float, sim_processes: int = 1, seed: int 
             break
         best = n
     return {"benchmark": "loop capacity", "seconds": seconds, "sim_processes": sim_processes, "pipeline": pipeline,
+            "rt_priority": rt_priority,
             "target_late_share": TARGET_LATE_SHARE, "robots_in_real_time": best, "runs": runs,
             "host": out["host"]}
 

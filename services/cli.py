@@ -45,6 +45,7 @@ def _solver_arg(ap: argparse.ArgumentParser) -> None:
 
 
 PHYSICS_STEPS = (0.001, 0.00125, 0.002, 0.0025, 0.005, 0.01)
+DEFAULT_RT_PRIORITY = 10  # = services.up.DEFAULT_RT_PRIORITY (tested), without importing it to parse
 
 
 def _physics_step(value: float | None) -> float | None:
@@ -415,7 +416,7 @@ def cmd_bench(args) -> int:
         from services import bench_kinematics
         out = bench_kinematics.run()
     elif args.what == "loop":
-        from services import bench_loop
+        from services import bench_loop, up
         if not 1 <= args.robots <= 64:
             raise UsageError(f"--robots {args.robots}: choose 1..64")
         if not 1 <= args.seconds <= 3600:
@@ -423,13 +424,15 @@ def cmd_bench(args) -> int:
         _sim_processes_ok(args)
         if args.capacity:
             out = bench_loop.capacity(args.robots, args.seconds, args.sim_processes,
-                                      progress=lambda line: print(line, flush=True), pipeline=not args.no_pipeline)
+                                      progress=lambda line: print(line, flush=True), pipeline=not args.no_pipeline,
+                                      rt_priority=up.rt_from_cli(args.rt_priority))
             print(json.dumps(out, indent=2))
             print(f"bench loop --capacity: {out['robots_in_real_time']} robot(s) within "
                   f"{bench_loop.TARGET_LATE_SHARE:.1%} late frames")
             _write_json(args.json, out)
             return 0
-        out = bench_loop.run(args.robots, args.seconds, sim_processes=args.sim_processes, pipeline=not args.no_pipeline)
+        out = bench_loop.run(args.robots, args.seconds, sim_processes=args.sim_processes, pipeline=not args.no_pipeline,
+                             rt_priority=up.rt_from_cli(args.rt_priority))
     else:  # pragma: no cover - argparse restricts choices
         raise UsageError(f"unknown benchmark {args.what!r}")
     print(json.dumps(out, indent=2))
@@ -500,10 +503,12 @@ def cmd_demo(args) -> int:
 
 
 def _sim_processes_ok(args) -> None:
-    from services.up import check_sim_processes
+    from services.up import check_rt_priority, check_sim_processes
 
     try:
         check_sim_processes(args.sim_processes, args.robots)
+        if args.rt_priority != 0:
+            check_rt_priority(args.rt_priority)
     except ValueError as e:
         raise UsageError(str(e)) from None
 
@@ -538,7 +543,7 @@ def cmd_up(args) -> int:
                       rules=args.rules, mode=args.mode, seed=args.seed, profile=args.randomize,
                       monitor=not args.no_monitor, record=not args.no_record, foxglove_port=args.foxglove_port,
                       prefix=args.prefix, sim_processes=args.sim_processes, pipeline=not args.no_pipeline,
-                      ablate=_options(args).ablate)
+                      ablate=_options(args).ablate, rt_priority=up.rt_from_cli(args.rt_priority, args.mode))
     print(f"up: router on {system.endpoint} (watch from another terminal: nao-getup monitor --connect {system.endpoint}); "
           f"{args.robots} robot(s); rules {args.rules}; logs in {args.out}/", flush=True)
     summary = up.run(system, args.duration)
@@ -669,6 +674,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
     p.add_argument("--no-pipeline", action="store_true",
                    help="(loop) the simulator steps each frame at its tick and sends it after, as before (for comparison)")
+    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
+                   help=f"(loop) the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
+                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root or "
+                        "CAP_SYS_NICE, else normal, and the services' logs say so)")
     p.add_argument("--capacity", action="store_true",
                    help="(loop) run 1, 2, ... --robots robots until a run has 0.1 %% late frames or more: how many fit")
     p.add_argument("--json", default=None, metavar="FILE")
@@ -717,6 +726,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="split the robots over K simulator processes (default 1: one process for all)")
     p.add_argument("--no-pipeline", action="store_true",
                    help="the simulator steps each frame at its tick and sends it after, as before (for comparison)")
+    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
+                   help=f"the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
+                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root or "
+                        "CAP_SYS_NICE, else normal, and the services' logs say so)")
     p.set_defaults(fn=cmd_up)
 
     p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")

@@ -37,7 +37,8 @@ def main(args=None) -> int:
     print("      floor; simulator, controllers, supervisor (spl2024 rules) and monitor run as separate")
     print(f"      processes over Zenoh on loopback for {seconds:g} s; robots that stood are pushed over again;")
     print("      one simulator process per robot, so that the two robots' physics can run on two cores")
-    system = up.build(2, OUT, falls="random", rules="spl2024", monitor=True, record=True, sim_processes=DEMO_SIM_PROCESSES)
+    system = up.build(2, OUT, falls="random", rules="spl2024", monitor=True, record=True, sim_processes=DEMO_SIM_PROCESSES,
+                      rt_priority=up.DEFAULT_RT_PRIORITY)
     summary = up.run(system, seconds)
     (OUT / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     print()

@@ -26,7 +26,13 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .bus import session as zs
+
 USAGE_EXIT = 2  # every service's exit code for input it refuses; restarting cannot help
+# SCHED_FIFO priority of the real-time loop's simulators (controllers and router one above), the
+# CLI's default for `up`, `demo` and `bench loop` (0 there: normal scheduling). 10 sits above every
+# normal process and far below the kernel's own threads (watchdog 50, migration 99).
+DEFAULT_RT_PRIORITY = 10
 
 
 def free_port() -> int:
@@ -62,7 +68,7 @@ class Service:
         if self.log is not None:
             self._fh = open(self.log, "a")
             out = self._fh
-        env = dict(os.environ, PYTHONUNBUFFERED="1")
+        env = dict(os.environ, PYTHONUNBUFFERED="1", **{zs.PARENT_ENV: str(os.getpid())})
         self.proc = subprocess.Popen(self.argv, stdout=out, stderr=subprocess.STDOUT if out else None, env=env,
                                      start_new_session=True)
 
@@ -91,6 +97,7 @@ class System:
     services: list[Service] = field(default_factory=list)
     max_restarts: int = 3
     stopping: bool = False
+    rt_priority: int | None = None  # asked for (`build`); what each service got is in the CPU window
 
     @property
     def refused(self) -> list[str]:
@@ -152,14 +159,20 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
           rules: str = "spl2024", mode: str = "realtime", seed: int = 0, profile: str = "none",
           monitor: bool = True, record: bool = True, foxglove_port: int | None = None, supervisor: bool = True,
           controllers: bool = True, prefix: str = "", truth_detail: bool = True, sim_processes: int = 1,
-          pipeline: bool = True, ablate: tuple[str, ...] = ()) -> System:
+          pipeline: bool = True, ablate: tuple[str, ...] = (), rt_priority: int | None = None) -> System:
     """The services of `robots` robots. `sim_processes` > 1 splits the robots over that many
     simulator processes (robot i in process i mod K), each stepping its own robots' worlds: the
     physics of different processes then runs on different cores, which one process with the GIL
-    cannot do."""
+    cannot do. `rt_priority` N runs the loop's processes under SCHED_FIFO: the simulators at N, the
+    controllers and the router at N + 1, so that answering a frame preempts stepping the next
+    (a FIFO thread is not preempted at its own priority); the supervisor and the monitor, which
+    only watch, stay at normal priority."""
     check_sim_processes(sim_processes, robots)
-    system = System(port or default_port(), out, prefix)
-    system.add("router", "services.bus.router", ["--listen", system.endpoint], bus=False)
+    check_rt_priority(rt_priority)
+    rt = {} if rt_priority is None else {"sim": ["--rt-priority", str(rt_priority)],
+                                         "loop": ["--rt-priority", str(rt_priority + 1)]}
+    system = System(port or default_port(), out, prefix, rt_priority=rt_priority)
+    system.add("router", "services.bus.router", ["--listen", system.endpoint] + rt.get("loop", []), bus=False)
     sim_args = ["--robots", str(robots), "--mode", mode, "--falls", falls, "--seed", str(seed), "--profile", profile]
     if scenario:
         sim_args += ["--scenario", scenario]
@@ -167,12 +180,14 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
         sim_args.append("--truth-detail")
     if not pipeline:
         sim_args.append("--no-pipeline")
+    sim_args += rt.get("sim", [])
     for name, shard in _sim_names(sim_processes):
         system.add(name, "services.simulator_service", sim_args + ["--shard", shard, "--stats", str(out / f"{name}_stats.json")])
     if controllers:
         for i in range(robots):
             r = f"r{i + 1}"
             args = ["--robot", r, "--stats", str(out / f"ctl-{r}_stats.json")] + (["--ablate", ",".join(ablate)] if ablate else [])
+            args += rt.get("loop", [])
             system.add(f"ctl-{r}", "services.controller_service", args)
     if supervisor:
         system.add("supervisor", "services.supervisor_service", ["--rules", rules, "--summary", str(out / "supervisor.json")])
@@ -184,6 +199,20 @@ def build(robots: int, out: Path, port: int | None = None, scenario: str | None 
             args += ["--foxglove-port", str(foxglove_port)]
         system.add("monitor", "services.monitor_service", args, log=not monitor)
     return system
+
+
+def check_rt_priority(n: int | None) -> None:
+    """None, or a SCHED_FIFO priority that leaves room for the controllers' N + 1; raises ValueError."""
+    top = zs.RT_PRIORITIES.stop - 2
+    if n is not None and not zs.RT_PRIORITIES.start <= n <= top:
+        raise ValueError(f"--rt-priority {n}: choose {zs.RT_PRIORITIES.start}..{top} (the controllers and the router "
+                         "run at N + 1), or 0 for normal scheduling")
+
+
+def rt_from_cli(n: int, mode: str = "realtime") -> int | None:
+    """The CLI's --rt-priority (0: off) as `build` takes it; lockstep waits on every answer, so
+    priority buys it nothing and it runs at normal priority."""
+    return None if n == 0 or mode != "realtime" else n
 
 
 def check_sim_processes(k: int, robots: int) -> None:
@@ -243,11 +272,13 @@ class CpuWindow:
         self.start: dict[str, tuple[int, float]] = {}
         self.share: dict[str, float] = {}
         self.window_s: float | None = None
+        self.scheduling: dict[str, str] = {}
 
     def begin(self, system: System) -> None:
         self.t0 = time.monotonic()
         self.start = {s.name: (s.proc.pid, c) for s in system.services
                       if s.proc is not None and (c := cpu_seconds(s.proc.pid)) is not None}
+        self.scheduling = {name: process_scheduling(pid) for name, (pid, _) in self.start.items()}
 
     def end(self, system: System) -> None:
         if self.t0 is None:
@@ -263,7 +294,18 @@ class CpuWindow:
         if not self.share:
             return None
         return {"window_s": round(self.window_s, 1), "share_of_a_core": self.share,
-                "total_cores": round(sum(self.share.values()), 2), "cores": os.cpu_count()}
+                "total_cores": round(sum(self.share.values()), 2), "cores": os.cpu_count(),
+                "scheduling": self.scheduling}
+
+
+def process_scheduling(pid: int) -> str:
+    """"fifo N" or "normal": what a running service was scheduled under (`--rt-priority`)."""
+    try:
+        if os.sched_getscheduler(pid) == os.SCHED_FIFO:
+            return f"fifo {os.sched_getparam(pid).sched_priority}"
+    except OSError:  # it ended
+        return "gone"
+    return "normal"
 
 
 def format_cpu(cpu: dict | None) -> str | None:
@@ -271,7 +313,9 @@ def format_cpu(cpu: dict | None) -> str | None:
     if not cpu:
         return None
     parts = ", ".join(f"{k} {v:.2f}" for k, v in sorted(cpu["share_of_a_core"].items(), key=lambda kv: -kv[1]))
-    return f"{parts}; {cpu['total_cores']:.2f} of {cpu['cores']} cores over {cpu['window_s']:g} s"
+    fifo = ", ".join(f"{k} {v.split()[1]}" for k, v in sorted((cpu.get("scheduling") or {}).items()) if v.startswith("fifo"))
+    return (f"{parts}; {cpu['total_cores']:.2f} of {cpu['cores']} cores over {cpu['window_s']:g} s"
+            + (f"; SCHED_FIFO: {fifo}" if fifo else ""))
 
 
 def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> dict:
@@ -305,6 +349,7 @@ def summarize(system: System, seconds: float, cpu: CpuWindow | None = None) -> d
         "restarts": {s.name: s.restarts for s in system.services if s.restarts},
         "refused": system.refused,
         "cpu": cpu.summary() if cpu is not None else None,
+        "rt_priority": system.rt_priority,
         "recording": str(out / "recording.mcap") if (out / "recording.mcap").exists() else None,
     }
 
@@ -331,6 +376,9 @@ def report(summary: dict) -> list[str]:
     cpu = format_cpu(summary.get("cpu"))
     if cpu:
         lines.append(f"CPU, share of a core: {cpu}")
+    refused = rt_refused(summary)
+    if refused:
+        lines.append(refused)
     hint = overload_hint(summary)
     if hint:
         lines.append(hint)
@@ -371,10 +419,24 @@ def overload_hint(summary: dict) -> str | None:
     robots = len(loop.get("per_robot") or {})
     more = (" or more --sim-processes" if robots and (loop.get("sim_processes") or 1) < min(robots, os.cpu_count() or 1)
             else "")
+    rt = "" if _fifo(summary) else ", real-time priority (--rt-priority, where permitted)"
     return (f"{100 * share:.1f} % of the frames were lost: this machine did not keep up in real time{busy}. "
             f"A lost frame was sent late or answered too late, and the robot ran on the request before "
             f"(as a NAO's DCM keeps its last command); the get-ups are still judged from ground truth. "
-            f"For trials the machine cannot touch use --mode lockstep; for real time, fewer robots{more}")
+            f"For trials the machine cannot touch use --mode lockstep; for real time, fewer robots{more}{rt}")
+
+
+def _fifo(summary: dict) -> list[str]:
+    """The services that ran under SCHED_FIFO."""
+    return [k for k, v in ((summary.get("cpu") or {}).get("scheduling") or {}).items() if v.startswith("fifo")]
+
+
+def rt_refused(summary: dict) -> str | None:
+    """One line when real-time priority was asked for and no service got it."""
+    rt, sched = summary.get("rt_priority"), (summary.get("cpu") or {}).get("scheduling")
+    if rt is None or not sched or _fifo(summary):
+        return None
+    return f"--rt-priority {rt}: not permitted here (needs root or CAP_SYS_NICE), so the loop ran at normal priority"
 
 
 CPU_FROM_S = 5.0  # the services load and connect first; their CPU is counted from then on

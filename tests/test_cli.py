@@ -161,6 +161,11 @@ def test_play_prints_the_leg_temperatures_after_each_get_up(tmp_path):
     (["sim-service", "--seed", "-1"], "--seed -1: a seed is a non-negative integer"),
     (["up", "--seed", "-2"], "--seed -2: a seed is a non-negative integer"),
     (["up", "--ablate", "balancer,luck"], "--ablate 'luck'"),
+    (["up", "--rt-priority", "-3"], "--rt-priority -3: choose 1..96"),
+    (["bench", "loop", "--rt-priority", "97"], "--rt-priority 97: choose 1..96"),
+    (["sim-service", "--rt-priority", "98"], "--rt-priority 98: choose 1..97"),
+    (["controller", "--rt-priority", "-1"], "--rt-priority -1: choose 1..97"),
+    (["router", "--rt-priority", "99"], "--rt-priority 99: choose 1..97"),
 ])
 def test_services_bad_input_one_line_exit_2(argv, needle):
     assert_one_line_error(argv, needle)

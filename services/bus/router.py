@@ -16,10 +16,18 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="nao-getup router")
     ap.add_argument("--listen", default=None, help="listen endpoint (default tcp/127.0.0.1:7447, or the config's)")
     ap.add_argument("--zenoh", metavar="FILE", help="router config file (JSON5), e.g. deploy/zenoh-router.json5")
+    ap.add_argument("--rt-priority", type=int, metavar="N", help="run under SCHED_FIFO at priority N (services/bus/session.py)")
     args = ap.parse_args(argv)
     import zenoh
 
-    from .session import open_session, set_endpoints
+    from .session import die_with_parent, open_session, realtime, set_endpoints
+
+    die_with_parent()
+    try:
+        realtime(args.rt_priority)  # before the session: its threads inherit it
+    except ValueError as e:
+        print(f"router: {e}", file=sys.stderr)
+        return 2
 
     zenoh.init_log_from_env_or("error")
     if args.zenoh:

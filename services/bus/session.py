@@ -9,15 +9,22 @@ loads any other config (deploy/ has a router, per-host examples and an access-co
 Pitfalls handled here (measured, see docs/services.md): a client's first `zenoh.open` fails
 while the router is still starting, so opening is retried; sessions must be closed explicitly,
 or the interpreter can hang at exit.
+
+`--rt-priority N` runs a service under SCHED_FIFO at priority N, as a NAO runs its DCM and motion
+threads: set before the session opens, so every thread Zenoh starts inherits it. A process that
+may not (neither root nor CAP_SYS_NICE) says so in one line and runs at normal priority.
 """
 from __future__ import annotations
 
 import json
+import logging
 import os
 import time
 from pathlib import Path
 
 DEFAULT_ROUTER = "tcp/127.0.0.1:7447"
+RT_PRIORITIES = range(1, 98)  # SCHED_FIFO 1..97: `up` runs the controllers one above the simulator
+log = logging.getLogger("nao.session")
 
 
 def config(path: str | Path | None = None, mode: str | None = None, connect: list[str] | None = None,
@@ -92,6 +99,55 @@ def open_session(cfg, attempts: int = 40, wait_s: float = 0.25):
     raise RuntimeError(f"cannot open a Zenoh session: {str(last).split(' at ')[0]}")  # without Zenoh's source location
 
 
+PARENT_ENV = "NAO_PARENT_PID"  # set by `up` for the services it starts
+
+
+def die_with_parent() -> None:
+    """A service that `up` started ends with it, even when `up` is killed outright (SIGKILL, a
+    test's timeout) and cannot stop its services: Linux sends it SIGTERM when its parent dies
+    (PR_SET_PDEATHSIG), and a parent already gone by now is seen by the pid. A service started by
+    hand or by an init system has no such variable and lives on its own."""
+    parent = os.environ.get(PARENT_ENV)
+    if not parent:
+        return
+    import signal
+    import sys
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM))  # 1: PR_SET_PDEATHSIG
+    if str(os.getppid()) != parent:
+        os.kill(os.getpid(), signal.SIGTERM)
+
+
+def check_rt_priority(priority: int | None) -> None:
+    if priority is not None and priority not in RT_PRIORITIES:
+        raise ValueError(f"--rt-priority {priority}: choose {RT_PRIORITIES.start}..{RT_PRIORITIES.stop - 1}")
+
+
+def realtime(priority: int | None) -> str:
+    """SCHED_FIFO at `priority` for this process (and the threads it starts from now on); returns
+    the scheduling it runs under, as `scheduling()`. Not permitted: one logged line, normal priority.
+    Why: on a busy machine the 100 Hz loop's processes then take a core as soon as a frame or a
+    request is due, before observers and anything else of normal priority (docs/services.md)."""
+    check_rt_priority(priority)
+    if priority is not None:
+        try:
+            os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+        except PermissionError:
+            log.warning("--rt-priority %d: not permitted (needs root or CAP_SYS_NICE); running at normal priority",
+                        priority)
+    return scheduling()
+
+
+def scheduling() -> str:
+    """"fifo N" or "normal": what this process runs under."""
+    if hasattr(os, "sched_getscheduler") and os.sched_getscheduler(0) == os.SCHED_FIFO:
+        return f"fifo {os.sched_getparam(0).sched_priority}"
+    return "normal"
+
+
 def add_arguments(ap) -> None:
     ap.add_argument("--zenoh", metavar="FILE", help="Zenoh config file (JSON5); default: peer on loopback")
     ap.add_argument("--connect", action="append", metavar="ENDPOINT", help=f"connect endpoint (default {DEFAULT_ROUTER})")
@@ -99,9 +155,16 @@ def add_arguments(ap) -> None:
     ap.add_argument("--prefix", default="", help="key prefix of this deployment (default: none)")
     ap.add_argument("--user", help="Zenoh user name (access control)")
     ap.add_argument("--password", help="Zenoh password (access control)")
+    ap.add_argument("--rt-priority", type=int, metavar="N",
+                    help=f"run under SCHED_FIFO at priority N ({RT_PRIORITIES.start}..{RT_PRIORITIES.stop - 1}; "
+                         "needs root or CAP_SYS_NICE, else normal priority)")
 
 
 def from_args(args):
+    """The session the arguments describe, opened after the process's scheduling is set (so
+    Zenoh's threads inherit it); ValueError for a bad --rt-priority."""
+    die_with_parent()
+    realtime(getattr(args, "rt_priority", None))
     return open_session(config(args.zenoh, connect=args.connect, listen=args.listen, user=args.user,
                                password=args.password))
 
