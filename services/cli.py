@@ -676,8 +676,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="(loop) the simulator steps each frame at its tick and sends it after, as before (for comparison)")
     p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
                    help=f"(loop) the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
-                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root or "
-                        "CAP_SYS_NICE, else normal, and the services' logs say so)")
+                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root, "
+                        "CAP_SYS_NICE or RLIMIT_RTPRIO, else normal, and the services' logs say so)")
     p.add_argument("--capacity", action="store_true",
                    help="(loop) run 1, 2, ... --robots robots until a run has 0.1 %% late frames or more: how many fit")
     p.add_argument("--json", default=None, metavar="FILE")
@@ -728,8 +728,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the simulator steps each frame at its tick and sends it after, as before (for comparison)")
     p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
                    help=f"the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
-                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root or "
-                        "CAP_SYS_NICE, else normal, and the services' logs say so)")
+                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root, "
+                        "CAP_SYS_NICE or RLIMIT_RTPRIO, else normal, and the services' logs say so)")
     p.set_defaults(fn=cmd_up)
 
     p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")

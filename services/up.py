@@ -436,7 +436,7 @@ def rt_refused(summary: dict) -> str | None:
     rt, sched = summary.get("rt_priority"), (summary.get("cpu") or {}).get("scheduling")
     if rt is None or not sched or _fifo(summary):
         return None
-    return f"--rt-priority {rt}: not permitted here (needs root or CAP_SYS_NICE), so the loop ran at normal priority"
+    return f"--rt-priority {rt}: not permitted here (needs root, CAP_SYS_NICE or RLIMIT_RTPRIO), so the loop ran at normal priority"
 
 
 CPU_FROM_S = 5.0  # the services load and connect first; their CPU is counted from then on

@@ -165,7 +165,7 @@ def test_realtime_not_permitted_is_one_line_and_normal_priority(monkeypatch, cap
     with caplog.at_level("WARNING", logger="nao.session"):
         assert zs.realtime(7) == zs.scheduling()
     assert [r.getMessage() for r in caplog.records] == [
-        "--rt-priority 7: not permitted (needs root or CAP_SYS_NICE); running at normal priority"]
+        "--rt-priority 7: not permitted (needs root, CAP_SYS_NICE or an RLIMIT_RTPRIO of 7); running at normal priority"]
     assert zs.realtime(None) == zs.scheduling(), "no priority asked: nothing changes"
     with pytest.raises(ValueError, match=r"^--rt-priority 0: choose 1..97$"):
         zs.realtime(0)

@@ -136,8 +136,8 @@ def realtime(priority: int | None) -> str:
         try:
             os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
         except PermissionError:
-            log.warning("--rt-priority %d: not permitted (needs root or CAP_SYS_NICE); running at normal priority",
-                        priority)
+            log.warning("--rt-priority %d: not permitted (needs root, CAP_SYS_NICE or an RLIMIT_RTPRIO of %d); "
+                        "running at normal priority", priority, priority)
     return scheduling()
 
 
@@ -157,7 +157,7 @@ def add_arguments(ap) -> None:
     ap.add_argument("--password", help="Zenoh password (access control)")
     ap.add_argument("--rt-priority", type=int, metavar="N",
                     help=f"run under SCHED_FIFO at priority N ({RT_PRIORITIES.start}..{RT_PRIORITIES.stop - 1}; "
-                         "needs root or CAP_SYS_NICE, else normal priority)")
+                         "needs root, CAP_SYS_NICE or RLIMIT_RTPRIO, else normal priority)")
 
 
 def from_args(args):
