@@ -100,7 +100,12 @@ DEFAULT_WAIT_CANCEL = 8
 
 
 class MotionError(ValueError):
-    """A motion file problem; the message names file, motion, keyframe index and field."""
+    """A motion file problem; the message names file, motion, keyframe index and field. It is always
+    one line: a control character that a corrupted file put into a key or a name is shown escaped
+    (found by tests/test_motion_fuzz.py: a joint key "\\n" broke the line)."""
+
+    def __init__(self, message: str) -> None:
+        super().__init__("".join(c if c.isprintable() else repr(c)[1:-1] for c in str(message)))
 
 
 @dataclass(frozen=True)
