@@ -278,7 +278,7 @@ class CpuWindow:
         self.t0 = time.monotonic()
         self.start = {s.name: (s.proc.pid, c) for s in system.services
                       if s.proc is not None and (c := cpu_seconds(s.proc.pid)) is not None}
-        self.scheduling = {name: process_scheduling(pid) for name, (pid, _) in self.start.items()}
+        self.scheduling = {name: zs.scheduling(pid) for name, (pid, _) in self.start.items()}
 
     def end(self, system: System) -> None:
         if self.t0 is None:
@@ -296,16 +296,6 @@ class CpuWindow:
         return {"window_s": round(self.window_s, 1), "share_of_a_core": self.share,
                 "total_cores": round(sum(self.share.values()), 2), "cores": os.cpu_count(),
                 "scheduling": self.scheduling}
-
-
-def process_scheduling(pid: int) -> str:
-    """"fifo N" or "normal": what a running service was scheduled under (`--rt-priority`)."""
-    try:
-        if os.sched_getscheduler(pid) == os.SCHED_FIFO:
-            return f"fifo {os.sched_getparam(pid).sched_priority}"
-    except OSError:  # it ended
-        return "gone"
-    return "normal"
 
 
 def format_cpu(cpu: dict | None) -> str | None:

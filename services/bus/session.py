@@ -12,7 +12,8 @@ or the interpreter can hang at exit.
 
 `--rt-priority N` runs a service under SCHED_FIFO at priority N, as a NAO runs its DCM and motion
 threads: set before the session opens, so every thread Zenoh starts inherits it. A process that
-may not (neither root nor CAP_SYS_NICE) says so in one line and runs at normal priority.
+may not (neither root, CAP_SYS_NICE nor an RLIMIT_RTPRIO) says so in one line and runs at normal
+priority.
 """
 from __future__ import annotations
 
@@ -141,10 +142,13 @@ def realtime(priority: int | None) -> str:
     return scheduling()
 
 
-def scheduling() -> str:
-    """"fifo N" or "normal": what this process runs under."""
-    if hasattr(os, "sched_getscheduler") and os.sched_getscheduler(0) == os.SCHED_FIFO:
-        return f"fifo {os.sched_getparam(0).sched_priority}"
+def scheduling(pid: int = 0) -> str:
+    """"fifo N" or "normal": what a process (this one by default) runs under; "gone" if it ended."""
+    try:
+        if hasattr(os, "sched_getscheduler") and os.sched_getscheduler(pid) == os.SCHED_FIFO:
+            return f"fifo {os.sched_getparam(pid).sched_priority}"
+    except OSError:
+        return "gone"
     return "normal"
 
 
