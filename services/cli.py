@@ -45,7 +45,14 @@ def _solver_arg(ap: argparse.ArgumentParser) -> None:
 
 
 PHYSICS_STEPS = (0.001, 0.00125, 0.002, 0.0025, 0.005, 0.01)
-DEFAULT_RT_PRIORITY = 10  # = services.up.DEFAULT_RT_PRIORITY (tested), without importing it to parse
+from services.up import DEFAULT_RT_PRIORITY  # noqa: E402  (stdlib only: cheap to parse with)
+
+
+def _rt_priority_arg(p: argparse.ArgumentParser, scope: str = "") -> None:
+    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
+                   help=f"{scope}the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
+                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root, "
+                        "CAP_SYS_NICE or RLIMIT_RTPRIO, else normal, and the services' logs say so)")
 
 
 def _physics_step(value: float | None) -> float | None:
@@ -421,7 +428,7 @@ def cmd_bench(args) -> int:
             raise UsageError(f"--robots {args.robots}: choose 1..64")
         if not 1 <= args.seconds <= 3600:
             raise UsageError(f"--seconds {args.seconds:g}: real-time seconds must be in [1, 3600]")
-        _sim_processes_ok(args)
+        _loop_args_ok(args)
         if args.capacity:
             out = bench_loop.capacity(args.robots, args.seconds, args.sim_processes,
                                       progress=lambda line: print(line, flush=True), pipeline=not args.no_pipeline,
@@ -502,7 +509,7 @@ def cmd_demo(args) -> int:
     return demo.main(args)
 
 
-def _sim_processes_ok(args) -> None:
+def _loop_args_ok(args) -> None:
     from services.up import check_rt_priority, check_sim_processes
 
     try:
@@ -523,7 +530,7 @@ def _system_args(args):
         raise UsageError(f"--scenario {args.scenario!r}: choose from {', '.join(SCENARIOS)}")
     if args.falls not in ("none", "random"):
         raise UsageError(f"--falls {args.falls!r}: choose none or random")
-    _sim_processes_ok(args)
+    _loop_args_ok(args)
     if args.duration is not None and not 1 <= args.duration <= 24 * 3600:
         raise UsageError(f"--duration {args.duration:g}: seconds in [1, 86400]")
     try:
@@ -674,10 +681,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeats", type=int, default=5, help="(sim) runs per workload and scenario; more runs steady the median")
     p.add_argument("--no-pipeline", action="store_true",
                    help="(loop) the simulator steps each frame at its tick and sends it after, as before (for comparison)")
-    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
-                   help=f"(loop) the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
-                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root, "
-                        "CAP_SYS_NICE or RLIMIT_RTPRIO, else normal, and the services' logs say so)")
+    _rt_priority_arg(p, "(loop) ")
     p.add_argument("--capacity", action="store_true",
                    help="(loop) run 1, 2, ... --robots robots until a run has 0.1 %% late frames or more: how many fit")
     p.add_argument("--json", default=None, metavar="FILE")
@@ -726,10 +730,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="split the robots over K simulator processes (default 1: one process for all)")
     p.add_argument("--no-pipeline", action="store_true",
                    help="the simulator steps each frame at its tick and sends it after, as before (for comparison)")
-    p.add_argument("--rt-priority", type=int, default=DEFAULT_RT_PRIORITY, metavar="N",
-                   help=f"the real-time loop's processes under SCHED_FIFO: simulators at N, controllers and router "
-                        f"at N+1 (default {DEFAULT_RT_PRIORITY}; 1..96; 0: normal scheduling; needs root, "
-                        "CAP_SYS_NICE or RLIMIT_RTPRIO, else normal, and the services' logs say so)")
+    _rt_priority_arg(p)
     p.set_defaults(fn=cmd_up)
 
     p = sub.add_parser("plot", help="figure 6.1 of one get-up from an MCAP recording")
