@@ -30,6 +30,8 @@ import numpy as np
 
 from .compensation import DELAY_FRAMES
 from .joints import INDEX, MOTORS, N_MOTORS
+from .judging import in_attempt
+from .messages import GroundTruth, JointRequest, SensorFrame, Status
 
 CLASSES = ("residual_momentum", "side_not_resolved", "stuck_joint", "arm_caught", "tipped_back",
            "arm_not_forward", "hip_lag", "not_risen", "other")
@@ -71,6 +73,39 @@ class Record:
     stiffness: np.ndarray  # the requested stiffness this frame
     motion: str | None
     keyframe: str | None
+
+    @classmethod
+    def of(cls, truth: GroundTruth, frame: SensorFrame, request: JointRequest, status: Status) -> "Record":
+        """The record of one frame of the trial loop (the frame the robot returned for `request`)."""
+        return cls(truth.torso_pitch, truth.torso_roll, float(truth.torso_position[2]), frozenset(truth.contact_links),
+                   frame.q, request.angles, request.stiffness, status.motion, status.keyframe_name)
+
+
+class AttemptFrames:
+    """A trial's frames, kept so that every failed attempt is named from its own frames.
+
+    Feed `add` once per frame with the judge; `name(outcomes)` then gives each failed attempt of
+    the judge's `outcomes()` its `failure_class`. Campaigns and back-to-back play name failures
+    the same way through it."""
+
+    def __init__(self) -> None:
+        self.records: list[Record] = []
+        self.times: list[float] = []
+
+    def add(self, truth: GroundTruth, frame: SensorFrame, request: JointRequest, status: Status) -> None:
+        self.records.append(Record.of(truth, frame, request, status))
+        self.times.append(truth.time)
+
+    def window(self, attempt: dict) -> list[Record]:
+        """The frames of one attempt (judging.in_attempt)."""
+        return [r for r, t in zip(self.records, self.times) if in_attempt(t, attempt)]
+
+    def name(self, outcomes: list[dict]) -> list[dict]:
+        """Sets `failure_class` on every attempt that did not stand; returns `outcomes`."""
+        for a in outcomes:
+            if a["outcome"] != "stood":
+                a["failure_class"] = classify(self.window(a), a["outcome"])
+        return outcomes
 
 
 def lags(records: list[Record]) -> np.ndarray:

@@ -13,6 +13,9 @@ number), and returns events. Time is the robot's own clock in seconds (monotonic
 supervisor makes it so across simulator resets). A robot stands once it has been upright on its
 feet for `hold_s`. After a removal the supervisor asks the simulator to put the robot back
 standing; the referee returns it to play when its removal ends.
+
+`AttemptTally` counts the attempts of every get-up from the referee's events, per attempt as a
+campaign counts them, for the live system's summary.
 """
 from __future__ import annotations
 
@@ -189,3 +192,43 @@ class Referee:
         return RefereeState(time=time, rules=self.rules.name, team_penalties=self.team_penalties,
                             robots={k: RobotReferee(v.state, v.penalized_until, v.falls, len(v.penalties))
                                     for k, v in self.robots.items()})
+
+
+@dataclass
+class AttemptTally:
+    """The attempts of every get-up, from the referee's events: what a campaign reports per
+    attempt (a retry that hides a failed attempt is still a failure), for the live system.
+
+    An attempt is `stood` when the referee saw the robot stand during it (ground truth) and failed
+    when the controller began another one or the referee counted it failed at a removal. One the
+    removal cut short (begun in the same step as the penalty), or the run ended in, counts
+    neither way."""
+
+    falls: list = field(default_factory=list)  # per fall: [attempts begun, the one that stood or None, not judged]
+
+    def event(self, kind: str, failed: int | None = None) -> None:
+        """A referee event; for a penalty, `failed`: the attempts the referee counted failed."""
+        if kind == "fall":
+            self.falls.append([0, None, 0])
+        elif not self.falls:
+            return
+        elif kind == "attempt":
+            self.falls[-1][0] += 1
+        elif kind == "stood" and self.falls[-1][1] is None:
+            self.falls[-1][1] = self.falls[-1][0]  # 0: it stood without getting up (no attempt to count)
+        elif kind == "penalty" and self.falls[-1][1] is None and failed is not None:
+            self.falls[-1][2] = max(0, self.falls[-1][0] - failed)
+
+    def summary(self, open_fall: bool) -> dict:
+        """`open_fall`: the run ended while the robot was still down or getting up; its last
+        attempt is open, the ones before it in that fall failed."""
+        begun = sum(n for n, _, _ in self.falls)
+        unjudged = sum(u for _, _, u in self.falls)
+        last = self.falls[-1] if self.falls else None
+        if open_fall and last is not None and last[1] is None and last[0] and not last[2]:
+            unjudged += 1
+        finished = begun - unjudged
+        stood = sum(1 for _, k, _ in self.falls if k)
+        return {"attempts": begun, "attempts_finished": finished, "attempts_stood": stood,
+                "per_attempt_rate": round(stood / finished, 4) if finished else None,
+                "first_attempt_successes": sum(1 for _, k, _ in self.falls if k == 1)}

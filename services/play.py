@@ -22,8 +22,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from getup_core.joints import INDEX
-from getup_core.failures import Record, classify
-from getup_core.judging import Judge, JudgeConfig, in_attempt
+from getup_core.failures import AttemptFrames
+from getup_core.judging import Judge, JudgeConfig
 from getup_core.messages import FRAME_SECONDS, JointRequest
 
 from .runner import load_engine
@@ -100,22 +100,15 @@ def play(getups: int, seed: int = 0, profile: str = "none", scenario: str = "bac
             t0 = sim.time
             start_temps = reported_leg_temperatures(sim)
             judge = Judge(JudgeConfig(), start=begin)
-            records: list[Record] = []
-            times: list[float] = []
+            frames = AttemptFrames()
             while not judge.done and sim.time - t0 < MAX_GETUP_S:
                 req, status = engine.step(frame)
                 frame = sim.step(req)
                 gt = sim.ground_truth(with_com=False)
                 judge.step(gt, status)
-                records.append(Record(gt.torso_pitch, gt.torso_roll, float(gt.torso_position[2]),
-                                      frozenset(gt.contact_links), frame.q, req.angles, req.stiffness,
-                                      status.motion, status.keyframe_name))
-                times.append(gt.time)
+                frames.add(gt, frame, req, status)
             judge.finish()
-            outcomes = judge.outcomes()
-            for a in outcomes:  # the failure mode from the attempt's frames, as in a campaign (runner)
-                if a["outcome"] != "stood":
-                    a["failure_class"] = classify([r for r, t in zip(records, times) if in_attempt(t, a)], a["outcome"])
+            outcomes = frames.name(judge.outcomes())  # the failure mode from each attempt's frames, as in a campaign
             if not judge.success:
                 S.stand_in_place(sim)  # what a referee does with a robot that could not get up
             # stand for stand_s, then the next fall

@@ -33,10 +33,10 @@ def _files(root: Path) -> list[Path]:
 
 # The services files a trial runs: the trial loop and what it reads (the simulator, the engine's
 # setup, the motion loader, the judge's trace), the campaign drivers whose output is a results file
-# (evaluate, the abort bounds, the setpoints) and this module. Paths relative to services/; a folder
+# (evaluate, the abort bounds, the setpoints, back-to-back play) and this module. Paths relative to services/; a folder
 # takes every file under it.
 TRIAL_SERVICES = ("__init__.py", "abort_bounds.py", "engine_setup.py", "evaluate.py", "figures.py", "loop.py",
-                  "motion_loader.py", "provenance.py", "robot.py", "runner.py", "setpoints.py", "trace.py", "sim")
+                  "motion_loader.py", "play.py", "provenance.py", "robot.py", "runner.py", "setpoints.py", "trace.py", "sim")
 
 
 def _services_files() -> list[Path]:

@@ -11,9 +11,9 @@ import math
 from pathlib import Path
 
 from getup_core.compensation import lag
-from getup_core.failures import Record, classify
+from getup_core.failures import AttemptFrames
 from getup_core.joints import INDEX
-from getup_core.judging import Judge, JudgeConfig, in_attempt
+from getup_core.judging import Judge, JudgeConfig
 
 from .sim import scenarios as S
 from .engine_setup import ABLATIONS, EngineOptions, load_engine  # noqa: F401  (re-exported)
@@ -48,8 +48,7 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
     limits = engine.limits
     sc = S.get(spec.scenario)
     judge = Judge(start="standing" if sc.name == "standing" else ("falling" if sc.is_fall else "lying"))
-    records: list[Record] = []
-    times: list[float] = []
+    frames = AttemptFrames()
     shots: list[Path] = []
     violations = 0
     if snapshots:
@@ -59,9 +58,7 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
         nonlocal violations
         violations += limits.violations(req.angles)
         judge.step(gt, status)
-        records.append(Record(gt.torso_pitch, gt.torso_roll, float(gt.torso_position[2]), frozenset(gt.contact_links),
-                              frame.q, req.angles, req.stiffness, status.motion, status.keyframe_name))
-        times.append(gt.time)
+        frames.add(gt, frame, req, status)
         if trace is not None:
             _record(trace, robot.sim, frame, gt, status, engine)
         if snapshots and k % SNAPSHOT_EVERY_FRAMES == 0:
@@ -75,11 +72,7 @@ def run_trial(spec: TrialSpec, options: EngineOptions = EngineOptions(), trace: 
             contact_sheet(shots, sheet_path(snapshots, spec.scenario))
         sim, cond = robot.sim, robot.condition
         judge.finish()
-        outcomes = judge.outcomes()
-        for a in outcomes:
-            if a["outcome"] != "stood":
-                window = [r for r, t in zip(records, times) if in_attempt(t, a)]
-                a["failure_class"] = classify(window, a["outcome"])
+        outcomes = frames.name(judge.outcomes())
         gt = sim.ground_truth()
         success = judge.success
         result = {

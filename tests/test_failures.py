@@ -124,3 +124,29 @@ def test_an_arm_that_lagged_at_the_push_names_the_attempt_only_if_it_did_not_tip
         return recs
     assert classify(attempt(np.linspace(100, 110, 10)), "aborted") == "arm_not_forward"
     assert classify(attempt(np.linspace(60, -50, 30)), "aborted") == "tipped_back"
+
+
+def test_attempt_frames_name_each_failed_attempt_from_its_own_frames():
+    """AttemptFrames (what campaigns and play use): the first attempt ends on its side, the second
+    stands; only the first gets a class, and from its own frames, not the second's."""
+    from types import SimpleNamespace
+
+    from getup_core.failures import AttemptFrames
+    from getup_core.messages import GroundTruth
+
+    frames = AttemptFrames()
+    for k in range(200):
+        t = 0.01 * (k + 1)
+        roll = 80.0 if t <= 1.0 else 0.0
+        gt = GroundTruth(t, np.array([0.0, 0.0, 0.31]), np.array([0.0, 0.0, 0.0, 1.0]), 0.0, math.radians(roll),
+                         np.zeros(3), ("l_ankle", "r_ankle"))
+        q = np.zeros(N_MOTORS)
+        frames.add(gt, SimpleNamespace(q=q), SimpleNamespace(angles=q, stiffness=np.ones(N_MOTORS)),
+                   SimpleNamespace(motion="back", keyframe_name="x"))
+    outcomes = [{"outcome": "aborted", "start": 0.01, "end": 1.0}, {"outcome": "stood", "start": 1.01, "end": 2.0}]
+    named = frames.name(outcomes)
+    assert named is outcomes
+    assert outcomes[0]["failure_class"] == "side_not_resolved" and "failure_class" not in outcomes[1]
+    assert len(frames.window(outcomes[0])) == 100 and len(frames.window(outcomes[1])) == 100
+    # the same frames judged as one failed attempt end upright: not on its side
+    assert frames.name([{"outcome": "fell", "start": 0.01, "end": 2.0}])[0]["failure_class"] != "side_not_resolved"

@@ -100,7 +100,7 @@ def test_every_services_module_a_campaign_imports_is_fingerprinted():
     a committed one. Checked in a fresh interpreter, so that this test's own imports do not count."""
     import subprocess
     import sys
-    code = ("import sys, services.evaluate, services.abort_bounds, services.setpoints, services.runner\n"
+    code = ("import sys, services.evaluate, services.abort_bounds, services.setpoints, services.runner, services.play\n"
             "print('\\n'.join(m.__file__ for k, m in sys.modules.items() if k.split('.')[0] == 'services'))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                          cwd=Path(P.__file__).parent.parent).stdout.split()

@@ -1,7 +1,7 @@
 """The supervisor's attempt tally: per attempt as well as per get-up, for the live system."""
 from __future__ import annotations
 
-from services.supervisor_service import AttemptTally
+from getup_core.rules import AttemptTally
 
 
 def tally(*kinds: str) -> AttemptTally:

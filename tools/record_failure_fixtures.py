@@ -18,23 +18,22 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from getup_core.joints import INDEX  # noqa: E402
-from getup_core.judging import in_attempt  # noqa: E402
 
 OUT = ROOT / "tests" / "data" / "failures"
 
 
 def _record(spec, ablate=(), condition=None, first_motion=None):
-    """Run a trial; return (result, records, times)."""
+    """Run a trial; return (result, the trial's AttemptFrames)."""
     import services.runner as R
     from services.sim import factory
 
-    recs, times = [], []
-    orig_record, orig_draw = R.Record, factory.draw
+    kept = []
+    orig_frames, orig_draw = R.AttemptFrames, factory.draw
 
-    def record(*a):
-        r = orig_record(*a)
-        recs.append(r)
-        return r
+    def frames():
+        f = orig_frames()
+        kept.append(f)
+        return f
 
     def draw(profile, rng, links):
         c = orig_draw(profile, rng, links)
@@ -42,21 +41,18 @@ def _record(spec, ablate=(), condition=None, first_motion=None):
             condition(c)
         return c
 
-    R.Record, factory.draw = record, draw
+    R.AttemptFrames, factory.draw = frames, draw
     try:
         result = R.run_trial(spec, R.EngineOptions(ablate=ablate, first_motion=first_motion))
     finally:
-        R.Record, factory.draw = orig_record, orig_draw
-    dt = 0.01
-    times = [(k + 2) * dt for k in range(len(recs))]  # the truth's time of record k (after the first frame)
-    return result, recs, times
+        R.AttemptFrames, factory.draw = orig_frames, orig_draw
+    return result, kept[0]
 
 
-def _window(result, recs, times, cls=None):
+def _window(result, frames, cls=None):
     """The first failed attempt (of class `cls` if given) and its records."""
     a = next(x for x in result["attempt_outcomes"] if x["outcome"] != "stood" and cls in (None, x.get("failure_class")))
-    w = [r for r, t in zip(recs, times) if in_attempt(t, a)]
-    return a, w
+    return a, frames.window(a)
 
 
 def _save(name, expected, spec, a, window):
@@ -104,11 +100,11 @@ def main() -> int:
     ]
     for name, expected, kw, ablate, cond, first in forced:
         spec = TrialSpec(**kw)
-        result, recs, times = _record(spec, ablate, cond, first)
+        result, frames = _record(spec, ablate, cond, first)
         if all(a["outcome"] == "stood" for a in result["attempt_outcomes"]):
             print(f"{name}: the trial did not fail", file=sys.stderr)
             continue
-        a, w = _window(result, recs, times)
+        a, w = _window(result, frames)
         if a.get("failure_class") != expected:
             print(f"{name}: classified {a.get('failure_class')}, not {expected}: not saved", file=sys.stderr)
             continue
@@ -122,9 +118,9 @@ def main() -> int:
     for name, expected, scenario, profile, ablate in searched:
         for seed in range(9000, 9100):
             spec = TrialSpec(scenario=scenario, seed=seed, profile=profile)
-            result, recs, times = _record(spec, ablate)
+            result, frames = _record(spec, ablate)
             if any(a.get("failure_class") == expected for a in result["attempt_outcomes"]):
-                a, w = _window(result, recs, times, expected)
+                a, w = _window(result, frames, expected)
                 _save(name, expected, dict(scenario=scenario, seed=seed, profile=profile, ablate=list(ablate)), a, w)
                 break
         else:
