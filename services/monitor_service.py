@@ -164,10 +164,10 @@ class MonitorService:
 
     def _scene_pair(self, robot: str, topic: str, msg):
         """(q, truth) of one frame once both halves arrived, every SCENE_EVERY-th frame."""
-        from .scene import FramePairs
-
         row = self.rows.setdefault(robot, _Row())
         if row.scene is None:
+            from .scene import FramePairs  # the scene's figures load only where a scene is served
+
             row.scene = FramePairs(every=SCENE_EVERY)
         return row.scene.add_q(msg.frame, msg.q) if topic == "sensors" else row.scene.add_truth(msg.frame, msg)
 
