@@ -94,7 +94,7 @@ def main() -> int:
         ("side_not_resolved", "side_not_resolved", dict(scenario="side-right", seed=1000), (),
          _blocked("LShoulderPitch", "LHipPitch"), None),
         ("stuck_joint", "stuck_joint", dict(scenario="back", seed=1000), (), _blocked("RKneePitch"), None),
-        ("arm_not_forward", "arm_not_forward", dict(scenario="front", seed=1000), (), _weak("LShoulderPitch", 0.15), None),
+        ("arm_not_forward", "arm_not_forward", dict(scenario="front", seed=1000), (), _weak("LShoulderPitch", 0.12), None),
         ("arm_caught", "arm_caught", dict(scenario="back-arm-stretched", seed=1000), ("conditions",),
          _weak("LShoulderPitch", 0.4), "back"),
     ]
