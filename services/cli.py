@@ -12,6 +12,8 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from services.up import DEFAULT_RT_PRIORITY  # stdlib only: cheap to import while parsing
+
 
 class UsageError(Exception):
     """Bad input from the user: reported in one line, exit code 2."""
@@ -45,7 +47,6 @@ def _solver_arg(ap: argparse.ArgumentParser) -> None:
 
 
 PHYSICS_STEPS = (0.001, 0.00125, 0.002, 0.0025, 0.005, 0.01)
-from services.up import DEFAULT_RT_PRIORITY  # noqa: E402  (stdlib only: cheap to parse with)
 
 
 def _rt_priority_arg(p: argparse.ArgumentParser, scope: str = "") -> None:
